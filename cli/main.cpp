@@ -1,0 +1,82 @@
+// cli/main.cpp — the `plexus` command: run, validate, plugins, describe, graph.
+//
+//   plexus run pipelines/lola.yaml --frames 100 --set voxel.leaf=0.02 --stats stats.json
+//   plexus validate pipelines/lola.yaml
+//   plexus describe voxel_grid --markdown
+//
+// Exit codes: 0 success, 1 invalid pipeline or run-time failure, 2 usage error. Errors go to
+// stderr, results to stdout.
+#include <csignal>
+#include <cstring>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+
+namespace {
+
+const char* kUsage =
+    "usage: plexus [--plugin-path DIR]... COMMAND [ARGS]\n"
+    "\n"
+    "commands:\n"
+    "  run PIPELINE        run a pipeline frame by frame and print per-stage timings\n"
+    "  validate PIPELINE   check a pipeline file; exit 0 if valid, 1 if not\n"
+    "  plugins             list the plugin libraries and the stage types they provide\n"
+    "  describe TYPE       show a stage type's ports and parameters\n"
+    "  graph PIPELINE      print the pipeline as a Graphviz DOT graph\n"
+    "\n"
+    "Plugins are searched in --plugin-path, then PLEXUS_PLUGIN_PATH (':'-separated), then\n"
+    "<exe>/../lib/plexus/plugins. `plexus COMMAND --help` tells more.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  plexus::cli::GlobalOptions global;
+  std::size_t i = 0;
+  for (; i < args.size(); ++i) {
+    if (args[i] == "--plugin-path") {
+      if (i + 1 >= args.size()) {
+        std::cerr << "plexus: --plugin-path needs a folder\n";
+        return 2;
+      }
+      global.plugin_paths.emplace_back(args[++i]);
+    } else if (args[i] == "--help" || args[i] == "-h") {
+      std::cout << kUsage;
+      return 0;
+    } else if (args[i] == "--version") {
+      std::cout << "plexus " << plexus::project_version() << " (plugin ABI "
+                << plexus::kAbiVersion << ")\n";
+      return 0;
+    } else {
+      break;
+    }
+  }
+  if (i >= args.size()) {
+    std::cerr << kUsage;
+    return 2;
+  }
+  const std::string command = args[i];
+  const std::vector<std::string> rest(args.begin() + long(i) + 1, args.end());
+  try {
+    if (command == "run") return plexus::cli::run_command(global, rest);
+    if (command == "validate") return plexus::cli::validate_command(global, rest);
+    if (command == "plugins") return plexus::cli::plugins_command(global, rest);
+    if (command == "describe") return plexus::cli::describe_command(global, rest);
+    if (command == "graph") return plexus::cli::graph_command(global, rest);
+  } catch (const plexus::cli::UsageError& e) {
+    std::cerr << "plexus " << command << ": " << e.what() << "\n(see plexus " << command
+              << " --help)\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "plexus " << command << ": error: " << e.what() << "\n";
+    return 1;
+  }
+  std::cerr << "plexus: unknown command '" << command << "'"
+            << plexus::did_you_mean(command, {"run", "validate", "plugins", "describe", "graph"})
+            << "\n\n"
+            << kUsage;
+  return 2;
+}

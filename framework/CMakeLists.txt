@@ -1,0 +1,33 @@
+# libplexus: the types, the stage API, plugin loading, pipeline files, the executor.
+add_library(plexus SHARED
+  src/contract.cpp
+  src/params.cpp
+  src/results.cpp
+  src/types.cpp
+  src/diagnostics.cpp
+  src/plugin_registry.cpp
+  src/yaml_document.cpp
+  src/pipeline_config.cpp
+  src/pipeline_validation.cpp
+  src/executor.cpp
+  src/run_report.cpp
+  src/stage_harness.cpp
+  src/version.cpp
+)
+add_library(plexus::plexus ALIAS plexus)
+target_include_directories(plexus PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(plexus
+  PUBLIC Eigen3::Eigen Boost::headers ${PCL_COMMON_LIBRARIES} Threads::Threads
+  PRIVATE Boost::filesystem yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_include_directories(plexus SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
+target_compile_definitions(plexus PRIVATE
+  PLEXUS_PROJECT_VERSION="${PROJECT_VERSION}"
+  PLEXUS_DEFAULT_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+set_target_properties(plexus PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  CXX_VISIBILITY_PRESET default)
+install(TARGETS plexus EXPORT plexusTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/plexus DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

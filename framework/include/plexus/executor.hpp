@@ -1,0 +1,79 @@
+// plexus/executor.hpp — running a validated pipeline frame by frame (DESIGN.md §5).
+//
+//   plexus::Executor executor(pipeline, registry);   // creates and configures every stage
+//   plexus::RunOptions options;
+//   options.max_frames = 100;
+//   options.stop_requested = &g_sigint;               // Ctrl-C: stop after the current frame
+//   plexus::RunReport report = executor.run(options);
+//
+// One tick per frame: the sources first, then every other stage once its inputs are ready, on
+// a pool of `threads` workers (1 = all on the calling thread). A stage instance never runs
+// twice at once and ticks never overlap, so a stage's outputs depend only on its inputs and
+// its own state: results are identical at any thread count. Every stage is timed on every
+// tick. A stage that throws is reported with pipeline, stage id, type and frame; with
+// `on_error: stop` the run ends there, with `skip_frame` the stages downstream of it skip that
+// frame and the run goes on. finish() runs for every stage at the end, however the run ended.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "plexus/pipeline.hpp"
+#include "plexus/results.hpp"
+
+namespace plexus {
+
+struct StageReport {
+  std::string id;
+  std::string type;
+  std::vector<double> ms;     // one per call
+  std::int64_t errors = 0;    // frames on which it threw
+  std::int64_t skipped = 0;   // frames it did not run because an upstream stage failed
+  Results results;
+};
+
+struct RunReport {
+  std::string pipeline;
+  std::int64_t frames = 0;        // ticks completed (including skipped frames)
+  std::int64_t skipped_frames = 0;
+  std::vector<double> frame_ms;   // wall time of each completed tick
+  std::vector<StageReport> stages;
+  bool interrupted = false;       // stopped by stop_requested (Ctrl-C)
+  bool end_of_stream = false;     // a source ended its stream
+  std::string failure;            // non-empty when the run stopped on an error
+};
+
+struct RunOptions {
+  std::int64_t max_frames = -1;                 // < 0: until the sources end
+  int threads = 0;                              // 0: the pipeline's `threads`
+  const std::atomic<bool>* stop_requested = nullptr;
+  // Called after every tick with the number of frames done so far.
+  std::function<void(std::int64_t frames_done)> on_frame;
+  // Where stage errors are reported as they happen (skip_frame warnings, the failure).
+  std::function<void(const std::string& message)> on_error;
+};
+
+class Executor {
+ public:
+  // Creates and configures every stage; a ParamError from configure() becomes a PipelineError
+  // at the parameter's FILE:LINE:COL, any other configure() error one at the stage's.
+  Executor(const ValidatedPipeline& pipeline, const PluginRegistry& registry);
+  ~Executor();
+  Executor(const Executor&) = delete;
+  Executor& operator=(const Executor&) = delete;
+
+  RunReport run(const RunOptions& options);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Statistics helpers shared by the run table, --stats and compare.
+double percentile(std::vector<double> values, double p);  // p in [0, 100]; 0 when empty
+
+}  // namespace plexus

@@ -1,0 +1,354 @@
+// The executor: ticks, dependency scheduling on a thread pool, timing, error policy.
+#include "plexus/executor.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <stdexcept>
+
+#include "internal/thread_pool.hpp"
+
+namespace plexus {
+
+double percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double rank = std::clamp(p, 0.0, 100.0) / 100.0 * double(values.size() - 1);
+  const std::size_t lo = std::size_t(rank);
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (rank - double(lo)) * (values[hi] - values[lo]);
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+class TickContext final : public StageContext {
+ public:
+  TickContext(const ValidatedStage& stage, Results& results)
+      : stage_(stage), results_(results),
+        inputs_(stage.type->contract.inputs.size()),
+        outputs_(stage.type->contract.outputs.size()) {}
+
+  std::int64_t frame() const override { return frame_; }
+  const std::string& stage_id() const override { return stage_.id; }
+  Results& results() override { return results_; }
+  void end_of_stream() override {
+    if (stage_.type->contract.kind != StageKind::source)
+      throw std::logic_error("stage '" + stage_.id + "' called end_of_stream() but is a " +
+                             to_string(stage_.type->contract.kind) + ", not a source");
+    ended_ = true;
+  }
+
+  std::shared_ptr<const void> raw_input(const std::string& port,
+                                        const char* type) const override {
+    const auto& ports = stage_.type->contract.inputs;
+    for (std::size_t i = 0; i < ports.size(); ++i) {
+      if (ports[i].name != port) continue;
+      if (ports[i].type != type)
+        throw std::logic_error("stage type '" + stage_.type->contract.name + "' read input '" +
+                               port + "' as " + type + ", but its contract says " +
+                               ports[i].type);
+      return inputs_[i];
+    }
+    throw std::logic_error("stage type '" + stage_.type->contract.name + "' read input '" + port +
+                           "', which its contract does not declare");
+  }
+
+  void raw_output(const std::string& port, const char* type,
+                  std::shared_ptr<const void> value) override {
+    const auto& ports = stage_.type->contract.outputs;
+    for (std::size_t i = 0; i < ports.size(); ++i) {
+      if (ports[i].name != port) continue;
+      if (ports[i].type != type)
+        throw std::logic_error("stage type '" + stage_.type->contract.name + "' wrote output '" +
+                               port + "' as " + type + ", but its contract says " +
+                               ports[i].type);
+      if (!value)
+        throw std::logic_error("stage type '" + stage_.type->contract.name +
+                               "' wrote a null value to output '" + port + "'");
+      outputs_[i] = PluginRegistry::keep_library(*stage_.type, std::move(value));
+      return;
+    }
+    throw std::logic_error("stage type '" + stage_.type->contract.name + "' wrote output '" +
+                           port + "', which its contract does not declare");
+  }
+
+  void begin_tick(std::int64_t frame) {
+    frame_ = frame;
+    ended_ = false;
+    std::fill(outputs_.begin(), outputs_.end(), nullptr);
+    std::fill(inputs_.begin(), inputs_.end(), nullptr);
+  }
+  bool ended() const { return ended_; }
+  const std::shared_ptr<const void>& produced(std::size_t port) const { return outputs_[port]; }
+  void set_input(std::size_t port, std::shared_ptr<const void> value) {
+    inputs_[port] = std::move(value);
+  }
+
+ private:
+  const ValidatedStage& stage_;
+  Results& results_;
+  std::vector<std::shared_ptr<const void>> inputs_;
+  std::vector<std::shared_ptr<const void>> outputs_;
+  std::int64_t frame_ = 0;
+  bool ended_ = false;
+};
+
+enum class Outcome { ran, failed, skipped };
+
+}  // namespace
+
+struct Executor::Impl {
+  ValidatedPipeline pipeline;
+  std::vector<std::shared_ptr<Stage>> instances;
+  std::vector<StageReport> reports;
+  std::vector<std::unique_ptr<TickContext>> contexts;
+  std::vector<std::vector<std::size_t>> downstream;
+  std::vector<std::size_t> upstream_count;
+  std::vector<std::size_t> sources, others;
+  std::vector<bool> finished;
+
+  std::string where(std::size_t i, std::int64_t frame) const {
+    const auto& s = pipeline.stages[i];
+    return "pipeline '" + pipeline.config.name + "', stage '" + s.id + "' (" +
+           s.type->contract.name + "), frame " + std::to_string(frame);
+  }
+
+  // Runs stage i for this tick; returns what happened and, on failure, the message.
+  Outcome run_stage(std::size_t i, std::int64_t frame, std::string& message) {
+    const ValidatedStage& s = pipeline.stages[i];
+    TickContext& ctx = *contexts[i];
+    for (std::size_t p = 0; p < s.inputs.size(); ++p) {
+      if (!s.inputs[p]) continue;
+      const auto& value = contexts[s.inputs[p]->stage]->produced(s.inputs[p]->port);
+      if (!value && s.type->contract.inputs[p].required) {
+        const auto& from = pipeline.stages[s.inputs[p]->stage];
+        message = where(i, frame) + ": required input '" + s.type->contract.inputs[p].name +
+                  "' is empty: stage '" + from.id + "' produced no '" +
+                  from.type->contract.outputs[s.inputs[p]->port].name + "' on this frame";
+        return Outcome::failed;
+      }
+      ctx.set_input(p, value);
+    }
+    const auto start = Clock::now();
+    try {
+      instances[i]->process(ctx);
+    } catch (const std::exception& e) {
+      reports[i].ms.push_back(ms_since(start));
+      message = where(i, frame) + ": " + e.what();
+      return Outcome::failed;
+    }
+    reports[i].ms.push_back(ms_since(start));
+    return Outcome::ran;
+  }
+
+  void finish_all(RunReport& report, const RunOptions& options) {
+    for (std::size_t i = 0; i < instances.size(); ++i) {
+      if (finished[i]) continue;
+      finished[i] = true;
+      try {
+        instances[i]->finish(reports[i].results);
+      } catch (const std::exception& e) {
+        const std::string message = "pipeline '" + pipeline.config.name + "', stage '" +
+                                    pipeline.stages[i].id + "' (" +
+                                    pipeline.stages[i].type->contract.name +
+                                    "), at the end of the run: " + e.what();
+        if (options.on_error) options.on_error(message);
+        if (report.failure.empty()) report.failure = message;
+      }
+    }
+  }
+};
+
+Executor::Executor(const ValidatedPipeline& pipeline, const PluginRegistry& registry)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.pipeline = pipeline;
+  const std::size_t n = m.pipeline.stages.size();
+  m.reports.resize(n);
+  m.downstream.resize(n);
+  m.upstream_count.assign(n, 0);
+  m.finished.assign(n, true);
+  Diagnostics d;
+  for (std::size_t i = 0; i < n; ++i) {
+    const ValidatedStage& s = m.pipeline.stages[i];
+    const StageConfig& config = m.pipeline.config.stages[s.config_index];
+    m.reports[i].id = s.id;
+    m.reports[i].type = s.type->contract.name;
+    std::set<std::size_t> ups;
+    for (const auto& c : s.inputs)
+      if (c) ups.insert(c->stage);
+    for (auto u : ups) m.downstream[u].push_back(i);
+    m.upstream_count[i] = ups.size();
+    (s.type->contract.kind == StageKind::source ? m.sources : m.others).push_back(i);
+
+    const std::string who = "stage '" + s.id + "' (" + s.type->contract.name + ")";
+    try {
+      m.instances.push_back(registry.create(*s.type));
+      m.instances.back()->configure(s.params);
+      m.finished[i] = false;
+    } catch (const ParamError& e) {
+      auto it = config.params.find(e.param());
+      d.error(it != config.params.end() ? it->second.value.where : config.where,
+              who + ": parameter '" + e.param() + "': " + e.what());
+    } catch (const std::exception& e) {
+      d.error(config.where, who + ": " + e.what());
+    }
+    if (m.instances.size() == i) m.instances.push_back(nullptr);
+    m.contexts.push_back(std::make_unique<TickContext>(s, m.reports[i].results));
+  }
+  if (!d.ok()) {
+    // Close what was opened before reporting.
+    RunReport ignored;
+    RunOptions quiet;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!m.instances[i]) m.finished[i] = true;
+    m.finish_all(ignored, quiet);
+    throw PipelineError(d);
+  }
+}
+
+Executor::~Executor() = default;
+
+RunReport Executor::run(const RunOptions& options) {
+  Impl& m = *impl_;
+  const std::size_t n = m.pipeline.stages.size();
+  RunReport report;
+  report.pipeline = m.pipeline.config.name;
+  const int threads = options.threads > 0 ? options.threads : m.pipeline.threads;
+  std::optional<internal::ThreadPool> pool;
+  if (threads > 1) pool.emplace(threads);
+
+  std::vector<Outcome> outcome(n);
+  std::vector<std::string> messages(n);
+  std::vector<std::size_t> pending(n);
+
+  auto report_error = [&](const std::string& message) {
+    if (options.on_error) options.on_error(message);
+  };
+
+  for (std::int64_t frame = 0; options.max_frames < 0 || frame < options.max_frames; ++frame) {
+    if (options.stop_requested && options.stop_requested->load()) {
+      report.interrupted = true;
+      break;
+    }
+    const auto tick_start = Clock::now();
+    std::fill(outcome.begin(), outcome.end(), Outcome::skipped);
+    for (auto& c : m.contexts) c->begin_tick(frame);
+
+    // Phase 1: the sources. If one ends its stream, the frame does not exist.
+    auto run_one = [&](std::size_t i) { outcome[i] = m.run_stage(i, frame, messages[i]); };
+    if (pool && m.sources.size() > 1) {
+      std::mutex mutex;
+      std::condition_variable done;
+      std::size_t left = m.sources.size();
+      for (auto i : m.sources)
+        pool->submit([&, i] {
+          run_one(i);
+          std::lock_guard<std::mutex> lock(mutex);
+          if (--left == 0) done.notify_one();
+        });
+      std::unique_lock<std::mutex> lock(mutex);
+      done.wait(lock, [&] { return left == 0; });
+    } else {
+      for (auto i : m.sources) run_one(i);
+    }
+    bool ended = false;
+    for (auto i : m.sources) ended = ended || m.contexts[i]->ended();
+    if (ended) {
+      report.end_of_stream = true;
+      break;
+    }
+
+    // Phase 2: every other stage once its inputs are ready; downstream of a failure skips.
+    for (std::size_t i = 0; i < n; ++i) pending[i] = m.upstream_count[i];
+    std::vector<bool> blocked(n, false);
+    for (auto i : m.sources)
+      if (outcome[i] != Outcome::ran)
+        for (auto d : m.downstream[i]) blocked[d] = true;
+    std::vector<bool> is_source(n, false);
+    for (auto i : m.sources) is_source[i] = true;
+
+    if (!pool) {
+      for (auto i : m.others) {
+        if (blocked[i]) {
+          outcome[i] = Outcome::skipped;
+        } else {
+          outcome[i] = m.run_stage(i, frame, messages[i]);
+        }
+        if (outcome[i] != Outcome::ran)
+          for (auto d : m.downstream[i]) blocked[d] = true;
+      }
+    } else {
+      std::mutex mutex;
+      std::condition_variable done;
+      std::size_t left = m.others.size();
+      std::function<void(std::size_t)> complete;
+      std::function<void(std::size_t)> launch = [&](std::size_t i) {
+        // Called with `mutex` held.
+        if (blocked[i]) {
+          outcome[i] = Outcome::skipped;
+          complete(i);
+          return;
+        }
+        pool->submit([&, i] {
+          Outcome o = m.run_stage(i, frame, messages[i]);
+          std::lock_guard<std::mutex> lock(mutex);
+          outcome[i] = o;
+          complete(i);
+        });
+      };
+      complete = [&](std::size_t i) {
+        for (auto d : m.downstream[i]) {
+          if (outcome[i] != Outcome::ran) blocked[d] = true;
+          if (--pending[d] == 0) launch(d);
+        }
+        if (--left == 0) done.notify_one();
+      };
+      std::unique_lock<std::mutex> lock(mutex);
+      // Sources are done: release what depends only on them (and stages with no inputs).
+      for (auto i : m.others) {
+        std::size_t source_ups = 0;
+        for (auto s : m.sources)
+          for (auto d : m.downstream[s]) source_ups += d == i;
+        pending[i] -= source_ups;
+      }
+      for (auto i : m.others)
+        if (pending[i] == 0) launch(i);
+      done.wait(lock, [&] { return left == 0; });
+    }
+
+    bool failed = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (outcome[i] == Outcome::failed) {
+        failed = true;
+        ++m.reports[i].errors;
+        report_error(messages[i]);
+        if (report.failure.empty() && m.pipeline.config.on_error == OnError::stop)
+          report.failure = messages[i];
+      } else if (outcome[i] == Outcome::skipped) {
+        ++m.reports[i].skipped;
+      }
+    }
+    if (failed && m.pipeline.config.on_error == OnError::stop) break;
+    if (failed) ++report.skipped_frames;
+    ++report.frames;
+    report.frame_ms.push_back(ms_since(tick_start));
+    if (options.on_frame) options.on_frame(report.frames);
+  }
+  // Values of the last tick are released before the stages finish.
+  for (auto& c : m.contexts) c->begin_tick(0);
+  m.finish_all(report, options);
+  report.stages = m.reports;
+  return report;
+}
+
+}  // namespace plexus

@@ -1,0 +1,119 @@
+// Run reports: the --stats JSON and the end-of-run table, both read off the results channel.
+#include "plexus/run_report.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <numeric>
+
+#include <nlohmann/json.hpp>
+
+namespace plexus {
+
+namespace {
+
+nlohmann::json timing(const std::vector<double>& ms) {
+  return {{"median", percentile(ms, 50)},
+          {"p95", percentile(ms, 95)},
+          {"max", ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end())}};
+}
+
+nlohmann::json series_json(const std::vector<double>& v) {
+  const double sum = std::accumulate(v.begin(), v.end(), 0.0);
+  return {{"n", v.size()},
+          {"sum", sum},
+          {"mean", v.empty() ? 0.0 : sum / double(v.size())},
+          {"median", percentile(v, 50)},
+          {"min", v.empty() ? 0.0 : *std::min_element(v.begin(), v.end())},
+          {"max", v.empty() ? 0.0 : *std::max_element(v.begin(), v.end())},
+          {"last", v.empty() ? 0.0 : v.back()}};
+}
+
+nlohmann::json results_json(const Results& r) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [k, v] : r.counters()) j[k] = v;
+  for (const auto& [k, v] : r.series()) j[k] = series_json(v);
+  for (const auto& [k, v] : r.summaries()) {
+    if (const auto* d = std::get_if<double>(&v)) j[k] = *d;
+    else j[k] = std::get<std::string>(v);
+  }
+  return j;
+}
+
+std::string fixed(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+std::string pad(const std::string& s, std::size_t width, bool right = false) {
+  if (s.size() >= width) return s;
+  return right ? std::string(width - s.size(), ' ') + s : s + std::string(width - s.size(), ' ');
+}
+
+}  // namespace
+
+std::string stats_json(const RunReport& report) {
+  nlohmann::json j;
+  j["pipeline"] = report.pipeline;
+  j["frames"] = report.frames;
+  j["skipped_frames"] = report.skipped_frames;
+  j["interrupted"] = report.interrupted;
+  if (!report.failure.empty()) j["failure"] = report.failure;
+  j["frame_ms"] = timing(report.frame_ms);
+  j["stages"] = nlohmann::json::object();
+  for (const auto& s : report.stages) {
+    nlohmann::json st;
+    st["type"] = s.type;
+    st["calls"] = s.ms.size();
+    st["errors"] = s.errors;
+    st["ms"] = timing(s.ms);
+    st["results"] = results_json(s.results);
+    j["stages"][s.id] = st;
+  }
+  return j.dump(2) + "\n";
+}
+
+void print_run_summary(std::ostream& out, const RunReport& report) {
+  std::size_t id_width = 5, type_width = 4;
+  for (const auto& s : report.stages) {
+    id_width = std::max(id_width, s.id.size());
+    type_width = std::max(type_width, s.type.size());
+  }
+  out << report.frames << " frames";
+  if (report.skipped_frames) out << " (" << report.skipped_frames << " skipped after errors)";
+  if (report.interrupted) out << ", stopped by Ctrl-C";
+  out << "; per frame: median " << fixed(percentile(report.frame_ms, 50), 2) << " ms, p95 "
+      << fixed(percentile(report.frame_ms, 95), 2) << " ms\n\n";
+  out << pad("stage", id_width) << "  " << pad("type", type_width) << "  " << pad("calls", 6, true)
+      << "  " << pad("median", 8, true) << "  " << pad("p95", 8, true) << "  "
+      << pad("max ms", 8, true) << "\n";
+  for (const auto& s : report.stages) {
+    const double max = s.ms.empty() ? 0.0 : *std::max_element(s.ms.begin(), s.ms.end());
+    out << pad(s.id, id_width) << "  " << pad(s.type, type_width) << "  "
+        << pad(std::to_string(s.ms.size()), 6, true) << "  "
+        << pad(fixed(percentile(s.ms, 50), 3), 8, true) << "  "
+        << pad(fixed(percentile(s.ms, 95), 3), 8, true) << "  " << pad(fixed(max, 3), 8, true)
+        << "\n";
+  }
+  bool header = false;
+  for (const auto& s : report.stages) {
+    if (s.results.empty()) continue;
+    if (!header) out << "\nresults\n";
+    header = true;
+    for (const auto& [k, v] : s.results.counters())
+      out << "  " << s.id << "." << k << " = " << v << "\n";
+    for (const auto& [k, v] : s.results.series()) {
+      const double sum = std::accumulate(v.begin(), v.end(), 0.0);
+      out << "  " << s.id << "." << k << ": mean " << fixed(v.empty() ? 0 : sum / v.size(), 3)
+          << ", median " << fixed(percentile(v, 50), 3) << ", last "
+          << fixed(v.empty() ? 0 : v.back(), 3) << " (" << v.size() << " frames)\n";
+    }
+    for (const auto& [k, v] : s.results.summaries()) {
+      out << "  " << s.id << "." << k << " = ";
+      if (const auto* d = std::get_if<double>(&v)) out << *d << "\n";
+      else out << std::get<std::string>(v) << "\n";
+    }
+  }
+}
+
+}  // namespace plexus

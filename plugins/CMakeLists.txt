@@ -1,0 +1,8 @@
+# Every folder plugins/<kind>/<name>/ with a CMakeLists.txt is one plugin: adding a plugin means
+# adding a folder, nothing else changes.
+file(GLOB plugin_lists CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*/CMakeLists.txt)
+list(SORT plugin_lists)
+foreach(list_file IN LISTS plugin_lists)
+  get_filename_component(dir ${list_file} DIRECTORY)
+  add_subdirectory(${dir})
+endforeach()

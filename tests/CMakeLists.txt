@@ -1,0 +1,3 @@
+add_subdirectory(plugins)
+add_subdirectory(framework)
+add_subdirectory(e2e)

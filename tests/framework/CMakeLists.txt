@@ -1,0 +1,9 @@
+plexus_add_test(NAME framework_test SOURCES
+  diagnostics_test.cpp
+  contract_test.cpp
+  pipeline_config_test.cpp
+  pipeline_validation_test.cpp
+  plugin_registry_test.cpp
+  executor_test.cpp
+  LIBRARIES nlohmann_json::nlohmann_json)
+target_include_directories(framework_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/plugins)

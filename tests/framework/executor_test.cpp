@@ -1,0 +1,218 @@
+// Tests of the executor: values through the graph, thread-count invariance, optional inputs,
+// the error policies, configure errors, stopping on request.
+#include "plexus/executor.hpp"
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+namespace plexus {
+namespace {
+
+using test::read_file;
+using test::TempDir;
+using test::test_registry;
+
+ValidatedPipeline build(const std::string& yaml, const std::filesystem::path& out) {
+  Diagnostics d;
+  auto config = parse_pipeline_config(yaml, "t.yaml", out, d);
+  auto pipeline = validate_pipeline(config, test_registry(), {out}, d);
+  if (!d.ok()) throw PipelineError(d);
+  return pipeline;
+}
+
+RunReport run(const ValidatedPipeline& p, RunOptions options = {}) {
+  Executor e(p, test_registry());
+  return e.run(options);
+}
+
+const StageReport& stage(const RunReport& r, const std::string& id) {
+  for (const auto& s : r.stages)
+    if (s.id == id) return s;
+  throw std::runtime_error("no stage " + id);
+}
+
+// Four stateful branches (running sums with different gains), joined pairwise.
+const char* kFourBranches =
+    "pipeline: four\n"
+    "stages:\n"
+    "  src: { use: counter_source, params: { count: 30, start: 1 } }\n"
+    "  a: { use: accumulate, params: { gain: 1, delay_ms: 1 }, inputs: { value: src.value } }\n"
+    "  b: { use: accumulate, params: { gain: 2 }, inputs: { value: src.value } }\n"
+    "  c: { use: accumulate, params: { gain: 3, delay_ms: 1 }, inputs: { value: src.value } }\n"
+    "  d: { use: accumulate, params: { gain: 5 }, inputs: { value: src.value } }\n"
+    "  ab: { use: add, inputs: { a: a.value, b: b.value } }\n"
+    "  cd: { use: add, inputs: { a: c.value, b: d.value } }\n"
+    "  total: { use: add, inputs: { a: ab.sum, b: cd.sum } }\n"
+    "  sink_a: { use: text_sink, params: { path: a.txt }, inputs: { value: a.value } }\n"
+    "  sink_c: { use: text_sink, params: { path: c.txt, delay_ms: 1 }, inputs: { value: c.value } }\n"
+    "  sink_total: { use: text_sink, params: { path: total.txt }, inputs: { value: total.sum } }\n";
+
+TEST(Executor, ValuesFlowThroughTheGraphInTopologicalOrder) {
+  TempDir dir;
+  const auto report = run(build(kFourBranches, dir.path()));
+  EXPECT_TRUE(report.failure.empty()) << report.failure;
+  EXPECT_TRUE(report.end_of_stream);
+  EXPECT_EQ(report.frames, 30);
+  // After frame k (values 1..k+1): sum = (k+1)(k+2)/2, total = (1+2+3+5) * sum.
+  const std::string total = read_file(dir.path() / "total.txt");
+  EXPECT_NE(total.find("frame 0: 11\n"), std::string::npos);
+  EXPECT_NE(total.find("frame 29: " + std::to_string(11 * 30 * 31 / 2) + "\n"), std::string::npos);
+  EXPECT_EQ(stage(report, "sink_total").results.counters().at("lines"), 30);
+  EXPECT_EQ(std::get<std::string>(stage(report, "sink_total").results.summaries().at("finished")),
+            "yes");
+  EXPECT_EQ(stage(report, "src").ms.size(), 31u);  // 30 frames + the call that ended the stream
+  EXPECT_EQ(stage(report, "total").ms.size(), 30u);
+  EXPECT_EQ(report.frame_ms.size(), 30u);
+}
+
+TEST(Executor, OutputIsIdenticalAtOneTwoAndEightThreads) {
+  std::map<int, std::string> outputs;
+  for (int threads : {1, 2, 8}) {
+    TempDir dir;
+    RunOptions options;
+    options.threads = threads;
+    const auto report = run(build(kFourBranches, dir.path()), options);
+    ASSERT_TRUE(report.failure.empty()) << report.failure;
+    outputs[threads] = read_file(dir.path() / "a.txt") + read_file(dir.path() / "c.txt") +
+                       read_file(dir.path() / "total.txt");
+  }
+  ASSERT_FALSE(outputs[1].empty());
+  EXPECT_EQ(outputs[1], outputs[2]);
+  EXPECT_EQ(outputs[1], outputs[8]);
+}
+
+TEST(Executor, OptionalInputsMayBeEmptyOnATick) {
+  TempDir dir;
+  const auto report = run(build(
+      "pipeline: opt\nstages:\n"
+      "  src: { use: counter_source, params: { count: 10 } }\n"
+      "  half: { use: every_other, inputs: { value: src.value } }\n"
+      "  add: { use: add, inputs: { a: src.value, b: half.value } }\n"
+      "  sink: { use: text_sink, inputs: { value: add.sum } }\n",
+      dir.path()));
+  ASSERT_TRUE(report.failure.empty()) << report.failure;
+  EXPECT_EQ(stage(report, "add").results.counters().at("with_b"), 5);
+  EXPECT_EQ(stage(report, "add").results.counters().at("without_b"), 5);
+  const std::string out = read_file(dir.path() / "values.txt");
+  EXPECT_NE(out.find("frame 2: 4\n"), std::string::npos) << out;  // 2 + 2
+  EXPECT_NE(out.find("frame 3: 3\n"), std::string::npos) << out;  // 3 + nothing
+}
+
+TEST(Executor, AnEmptyRequiredInputIsAnErrorNamingTheProducer) {
+  TempDir dir;
+  std::vector<std::string> errors;
+  RunOptions options;
+  options.on_error = [&](const std::string& m) { errors.push_back(m); };
+  const auto report = run(build(
+      "pipeline: req\nstages:\n"
+      "  src: { use: counter_source }\n"
+      "  half: { use: every_other, inputs: { value: src.value } }\n"
+      "  acc: { use: accumulate, inputs: { value: half.value } }\n",
+      dir.path()), options);
+  EXPECT_EQ(report.frames, 1);
+  EXPECT_EQ(report.failure,
+            "pipeline 'req', stage 'acc' (accumulate), frame 1: required input 'value' is "
+            "empty: stage 'half' produced no 'value' on this frame");
+  ASSERT_EQ(errors.size(), 1u);
+}
+
+TEST(Executor, OnErrorStopEndsTheRunAndStillFinishesEveryStage) {
+  TempDir dir;
+  const auto report = run(build(
+      "pipeline: t\nstages:\n"
+      "  src: { use: counter_source }\n"
+      "  f: { use: fail_on, params: { frames: [3] }, inputs: { value: src.value } }\n"
+      "  sink: { use: text_sink, inputs: { value: f.value } }\n",
+      dir.path()));
+  EXPECT_EQ(report.failure, "pipeline 't', stage 'f' (fail_on), frame 3: planned failure");
+  EXPECT_EQ(report.frames, 3);
+  EXPECT_EQ(read_file(dir.path() / "values.txt"), "frame 0: 0\nframe 1: 1\nframe 2: 2\n");
+  EXPECT_EQ(stage(report, "f").errors, 1);
+  EXPECT_EQ(stage(report, "sink").results.summaries().count("finished"), 1u);
+}
+
+TEST(Executor, OnErrorSkipFrameSkipsOnlyWhatDependsOnTheFailure) {
+  TempDir dir;
+  std::vector<std::string> errors;
+  RunOptions options;
+  options.on_error = [&](const std::string& m) { errors.push_back(m); };
+  const auto report = run(build(
+      "pipeline: t\non_error: skip_frame\nstages:\n"
+      "  src: { use: counter_source, params: { count: 8 } }\n"
+      "  f: { use: fail_on, params: { frames: [3, 5] }, inputs: { value: src.value } }\n"
+      "  sink: { use: text_sink, params: { path: f.txt }, inputs: { value: f.value } }\n"
+      "  other: { use: text_sink, params: { path: other.txt }, inputs: { value: src.value } }\n",
+      dir.path()), options);
+  EXPECT_TRUE(report.failure.empty()) << report.failure;
+  EXPECT_EQ(report.frames, 8);
+  EXPECT_EQ(report.skipped_frames, 2);
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_EQ(errors[1], "pipeline 't', stage 'f' (fail_on), frame 5: planned failure");
+  EXPECT_EQ(read_file(dir.path() / "f.txt"),
+            "frame 0: 0\nframe 1: 1\nframe 2: 2\nframe 4: 4\nframe 6: 6\nframe 7: 7\n");
+  EXPECT_EQ(stage(report, "other").results.counters().at("lines"), 8);
+  EXPECT_EQ(stage(report, "sink").skipped, 2);
+}
+
+TEST(Executor, AParamErrorFromConfigureIsLocatedAtTheParameter) {
+  TempDir dir;
+  const auto p = build(
+      "pipeline: t\nstages:\n"
+      "  src: { use: counter_source }\n"
+      "  f:\n"
+      "    use: fail_on\n"
+      "    inputs: { value: src.value }\n"
+      "    params: { must_exist: nothing/here.txt }\n",
+      dir.path());
+  try {
+    Executor e(p, test_registry());
+    FAIL() << "configure should have failed";
+  } catch (const PipelineError& e) {
+    ASSERT_EQ(e.diagnostics().items().size(), 1u);
+    const auto& item = e.diagnostics().items()[0];
+    EXPECT_EQ(item.where.line, 7);
+    EXPECT_EQ(item.where.column, 27);
+    EXPECT_NE(item.message.find("stage 'f' (fail_on): parameter 'must_exist': no such file"),
+              std::string::npos) << item.message;
+  }
+}
+
+TEST(Executor, StopsAfterTheCurrentFrameWhenAsked) {
+  TempDir dir;
+  std::atomic<bool> stop{false};
+  RunOptions options;
+  options.stop_requested = &stop;
+  options.threads = 2;
+  options.on_frame = [&](std::int64_t done) {
+    if (done == 4) stop = true;
+  };
+  const auto report = run(build(kFourBranches, dir.path()), options);
+  EXPECT_TRUE(report.interrupted);
+  EXPECT_FALSE(report.end_of_stream);
+  EXPECT_EQ(report.frames, 4);
+  EXPECT_EQ(stage(report, "sink_total").results.counters().at("lines"), 4);
+  EXPECT_EQ(stage(report, "sink_total").results.summaries().count("finished"), 1u);
+  const std::string total = read_file(dir.path() / "total.txt");
+  EXPECT_EQ(std::count(total.begin(), total.end(), '\n'), 4);
+}
+
+TEST(Executor, MaxFramesLimitsTheRun) {
+  TempDir dir;
+  RunOptions options;
+  options.max_frames = 7;
+  const auto report = run(build(kFourBranches, dir.path()), options);
+  EXPECT_EQ(report.frames, 7);
+  EXPECT_FALSE(report.end_of_stream);
+}
+
+TEST(Percentile, InterpolatesBetweenRanks) {
+  EXPECT_EQ(percentile({}, 50), 0.0);
+  EXPECT_DOUBLE_EQ(percentile({3, 1, 2}, 50), 2.0);
+  EXPECT_DOUBLE_EQ(percentile({1, 2, 3, 4}, 50), 2.5);
+  EXPECT_DOUBLE_EQ(percentile({1, 2, 3, 4, 5}, 100), 5.0);
+  EXPECT_DOUBLE_EQ(percentile({0, 10}, 95), 9.5);
+}
+
+}  // namespace
+}  // namespace plexus

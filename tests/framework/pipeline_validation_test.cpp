@@ -1,0 +1,178 @@
+// Tests of validation against the contracts: each error kind, located, all reported at once.
+#include "plexus/pipeline.hpp"
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+namespace plexus {
+namespace {
+
+using test::test_registry;
+
+struct Checked {
+  ValidatedPipeline pipeline;
+  Diagnostics diagnostics;
+};
+
+Checked check(const std::string& yaml, const PluginRegistry& registry = test_registry()) {
+  Checked c;
+  PipelineConfig config = parse_pipeline_config(yaml, "p.yaml", "/pipelines", c.diagnostics);
+  c.pipeline = validate_pipeline(config, registry, {"/out/run"}, c.diagnostics);
+  return c;
+}
+
+const char* kHeader = "pipeline: t\nstages:\n";
+
+TEST(Validation, AValidPipelineComesOutInTopologicalOrder) {
+  auto c = check(std::string(kHeader) +
+                 "  sink: { use: text_sink, inputs: { value: acc.value } }\n"
+                 "  acc: { use: accumulate, inputs: { value: src.value } }\n"
+                 "  src: { use: counter_source }\n");
+  ASSERT_TRUE(c.diagnostics.ok()) << c.diagnostics.text();
+  ASSERT_EQ(c.pipeline.stages.size(), 3u);
+  EXPECT_EQ(c.pipeline.stages[0].id, "src");
+  EXPECT_EQ(c.pipeline.stages[1].id, "acc");
+  EXPECT_EQ(c.pipeline.stages[2].id, "sink");
+  ASSERT_TRUE(c.pipeline.stages[2].inputs[0]);
+  EXPECT_EQ(c.pipeline.stages[2].inputs[0]->stage, 1u);
+  // Defaults filled in; the output path lands under the run's output folder.
+  EXPECT_EQ(c.pipeline.stages[0].params.integer("count"), 10);
+  EXPECT_EQ(c.pipeline.stages[2].params.path("path"), "/out/run/values.txt");
+}
+
+TEST(Validation, UnknownStageTypeSuggestsAndListsFailedLibraries) {
+  const PluginRegistry with_bad = PluginRegistry::load(
+      {test::binary_dir() / "tests" / "plugins", test::binary_dir() / "tests" / "bad_plugins"});
+  auto c = check(std::string(kHeader) + "  src: { use: counter_sourse }\n", with_bad);
+  ASSERT_EQ(c.diagnostics.items().size(), 1u) << c.diagnostics.text();
+  const auto& e = c.diagnostics.items()[0];
+  EXPECT_EQ(e.where.line, 3);
+  EXPECT_EQ(e.where.column, 15);
+  EXPECT_NE(e.message.find("unknown stage type 'counter_sourse' (did you mean 'counter_source'?)"),
+            std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("libraries that failed to load"), std::string::npos);
+  EXPECT_NE(e.message.find("undefined symbol: plexus_test_function_nobody_defines"),
+            std::string::npos) << e.message;
+}
+
+TEST(Validation, ParameterErrorsAreLocatedAtTheValue) {
+  auto c = check(std::string(kHeader) +
+                 "  src: { use: counter_source, params: { count: -1, strat: 2, delay_ms: x } }\n"
+                 "  f:\n"
+                 "    use: fail_on\n"
+                 "    inputs: { value: src.value }\n"
+                 "    params: { frames: [1, a] }\n");
+  const auto& items = c.diagnostics.items();
+  ASSERT_EQ(items.size(), 4u) << c.diagnostics.text();
+  EXPECT_EQ(items[0].str(),
+            "p.yaml:3:52: error: stage 'src' (counter_source): unknown parameter 'strat' (did "
+            "you mean 'start'?)");
+  EXPECT_EQ(items[1].str(),
+            "p.yaml:3:48: error: stage 'src' (counter_source): parameter 'count' = -1 is out of "
+            "range [0, inf]");
+  EXPECT_EQ(items[2].str(),
+            "p.yaml:3:72: error: stage 'src' (counter_source): parameter 'delay_ms' must be an "
+            "integer (ms), not 'x'");
+  EXPECT_EQ(items[3].where.line, 7);
+  EXPECT_EQ(items[3].where.column, 27);
+  EXPECT_NE(items[3].message.find("list elements must be numbers, not 'a'"), std::string::npos);
+}
+
+TEST(Validation, PortErrors) {
+  auto c = check(std::string(kHeader) +
+                 "  src: { use: counter_source }\n"
+                 "  a: { use: accumulate, inputs: { valu: src.value } }\n"
+                 "  b: { use: accumulate, inputs: { value: src.vale } }\n"
+                 "  c: { use: accumulate, inputs: { value: nobody.value } }\n"
+                 "  d: { use: add, inputs: { b: src.value } }\n");
+  const std::string t = c.diagnostics.text();
+  EXPECT_NE(t.find("p.yaml:4:35: error: stage 'a' (accumulate): unknown input port 'valu' (did "
+                   "you mean 'value'?)"),
+            std::string::npos) << t;
+  EXPECT_NE(t.find("p.yaml:4:"), std::string::npos);
+  EXPECT_NE(t.find("stage 'a' (accumulate): required input 'value' (TestValue) is not connected"),
+            std::string::npos) << t;
+  EXPECT_NE(t.find("p.yaml:5:42: error: stage 'b' (accumulate): input 'value': stage 'src' "
+                   "(counter_source) has no output 'vale' (did you mean 'value'?); its outputs: "
+                   "value (TestValue)"),
+            std::string::npos) << t;
+  EXPECT_NE(t.find("p.yaml:6:42: error: stage 'c' (accumulate): input 'value' comes from stage "
+                   "'nobody', which the pipeline does not have"),
+            std::string::npos) << t;
+  EXPECT_NE(t.find("stage 'd' (add): required input 'a' (TestValue) is not connected"),
+            std::string::npos) << t;
+  EXPECT_EQ(c.diagnostics.items().size(), 5u) << t;
+}
+
+TEST(Validation, CyclesAreNamedStageByStage) {
+  auto c = check(std::string(kHeader) +
+                 "  src: { use: counter_source }\n"
+                 "  x: { use: add, inputs: { a: src.value, b: z.sum } }\n"
+                 "  y: { use: add, inputs: { a: x.sum } }\n"
+                 "  z: { use: add, inputs: { a: y.sum } }\n"
+                 "  sink: { use: text_sink, inputs: { value: z.sum } }\n");
+  ASSERT_EQ(c.diagnostics.items().size(), 1u) << c.diagnostics.text();
+  const std::string m = c.diagnostics.items()[0].message;
+  EXPECT_NE(m.find("the stages form a cycle:"), std::string::npos) << m;
+  for (const char* id : {"x", "y", "z"}) EXPECT_NE(m.find(id), std::string::npos) << m;
+  EXPECT_EQ(m.find("sink"), std::string::npos) << m;
+}
+
+TEST(Validation, InputsFromDisabledStagesAreErrorsAndDisabledStagesAreDropped) {
+  auto c = check(std::string(kHeader) +
+                 "  src: { use: counter_source }\n"
+                 "  off: { use: accumulate, enabled: false, inputs: { value: src.value } }\n"
+                 "  sink: { use: text_sink, inputs: { value: off.value } }\n");
+  ASSERT_EQ(c.diagnostics.items().size(), 1u) << c.diagnostics.text();
+  EXPECT_EQ(c.diagnostics.items()[0].where.line, 5);
+  EXPECT_NE(c.diagnostics.items()[0].message.find("which is disabled"), std::string::npos);
+
+  auto ok = check(std::string(kHeader) +
+                  "  src: { use: counter_source }\n"
+                  "  off: { use: no_such_type, enabled: false, params: { whatever: 1 } }\n");
+  ASSERT_TRUE(ok.diagnostics.ok()) << ok.diagnostics.text();
+  EXPECT_EQ(ok.pipeline.stages.size(), 1u);
+}
+
+TEST(Validation, PathsResolveByWhereTheyWereWritten) {
+  Diagnostics d;
+  PipelineConfig config = parse_pipeline_config(std::string(kHeader) +
+                                                    "  src: { use: counter_source }\n"
+                                                    "  f:\n"
+                                                    "    use: fail_on\n"
+                                                    "    inputs: { value: src.value }\n"
+                                                    "    params: { must_exist: ../data/x.txt }\n"
+                                                    "  s:\n"
+                                                    "    use: text_sink\n"
+                                                    "    inputs: { value: f.value }\n",
+                                                "p.yaml", "/pipelines", d);
+  apply_override(config, "s.path=rel/out.txt", d);
+  auto p = validate_pipeline(config, test_registry(), {"/out/run"}, d);
+  ASSERT_TRUE(d.ok()) << d.text();
+  EXPECT_EQ(p.stages[1].params.path("must_exist"), "/data/x.txt");
+  // A path given with --set resolves against the current directory, even an output path.
+  EXPECT_EQ(p.stages[2].params.path("path"),
+            (std::filesystem::current_path() / "rel/out.txt").lexically_normal());
+}
+
+TEST(Validation, ResolvedYamlHoldsEveryParameterAndReadsBack) {
+  auto c = check(std::string(kHeader) +
+                 "  src: { use: counter_source, params: { count: 3 } }\n"
+                 "  sink: { use: text_sink, inputs: { value: src.value } }\n"
+                 "  off: { use: accumulate, enabled: false }\n");
+  ASSERT_TRUE(c.diagnostics.ok()) << c.diagnostics.text();
+  const std::string yaml = c.pipeline.resolved_yaml();
+  EXPECT_NE(yaml.find("      count: 3\n      delay_ms: 0\n      start: 0\n"), std::string::npos)
+      << yaml;
+  EXPECT_NE(yaml.find("      path: \"/out/run/values.txt\""), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("  off:\n    use: accumulate\n    enabled: false\n"), std::string::npos);
+  Diagnostics again;
+  auto reread = parse_pipeline_config(yaml, "resolved.yaml", "/", again);
+  auto valid = validate_pipeline(reread, test_registry(), {"/elsewhere"}, again);
+  ASSERT_TRUE(again.ok()) << again.text();
+  EXPECT_EQ(valid.stages[1].params.path("path"), "/out/run/values.txt");
+}
+
+}  // namespace
+}  // namespace plexus

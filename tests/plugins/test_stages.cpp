@@ -1,0 +1,174 @@
+// tests/plugins/test_stages.cpp — small stages for the framework's own tests.
+//
+// counter_source counts frames; accumulate keeps a running sum (state across frames); add
+// joins two branches (the second optional); every_other produces only on even frames; fail_on
+// throws on chosen frames; text_sink writes one line per frame. Each can sleep (`delay_ms`) so
+// that parallel branches really overlap in the thread-count tests.
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include "plexus/plexus.hpp"
+#include "test_value.hpp"
+
+namespace {
+
+using plexus::ContractBuilder;
+using plexus::ParamSpec;
+using plexus::StageKind;
+using plexus::test::TestValue;
+
+void pause(std::int64_t ms) {
+  if (ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+}
+
+class CounterSource final : public plexus::Stage {
+ public:
+  static plexus::StageContract contract() {
+    return ContractBuilder("counter_source", StageKind::source)
+        .doc("Emits start, start+1, ... for `count` frames, then ends its stream.")
+        .output<TestValue>("value", "the frame's number, offset by `start`")
+        .param(ParamSpec::integer("count", 10).at_least(0).doc("frames before the end"))
+        .param(ParamSpec::integer("start", 0).doc("first value"))
+        .param(ParamSpec::integer("delay_ms", 0).range(0, 10000).unit("ms").doc("sleep per frame"))
+        .build();
+  }
+  void configure(const plexus::Params& p) override {
+    count_ = p.integer("count");
+    start_ = p.integer("start");
+    delay_ = p.integer("delay_ms");
+  }
+  void process(plexus::StageContext& ctx) override {
+    if (ctx.frame() >= count_) return ctx.end_of_stream();
+    pause(delay_);
+    ctx.output("value", TestValue{start_ + ctx.frame()});
+  }
+
+ private:
+  std::int64_t count_ = 0, start_ = 0, delay_ = 0;
+};
+
+class Accumulate final : public plexus::Stage {
+ public:
+  static plexus::StageContract contract() {
+    return ContractBuilder("accumulate", StageKind::filter)
+        .doc("Running sum of gain × value over the frames so far (state across frames).")
+        .input<TestValue>("value", "a number")
+        .output<TestValue>("value", "the running sum")
+        .param(ParamSpec::integer("gain", 1).doc("factor applied to each value"))
+        .param(ParamSpec::integer("delay_ms", 0).range(0, 10000).unit("ms").doc("sleep per frame"))
+        .build();
+  }
+  void configure(const plexus::Params& p) override {
+    gain_ = p.integer("gain");
+    delay_ = p.integer("delay_ms");
+  }
+  void process(plexus::StageContext& ctx) override {
+    pause(delay_);
+    sum_ += gain_ * ctx.input<TestValue>("value")->value;
+    ctx.output("value", TestValue{sum_});
+  }
+
+ private:
+  std::int64_t gain_ = 1, delay_ = 0, sum_ = 0;
+};
+
+class Add final : public plexus::Stage {
+ public:
+  static plexus::StageContract contract() {
+    return ContractBuilder("add", StageKind::filter)
+        .doc("a + b; b is optional and counts as 0 when empty.")
+        .input<TestValue>("a", "first term")
+        .optional_input<TestValue>("b", "second term")
+        .output<TestValue>("sum", "a + b")
+        .build();
+  }
+  void process(plexus::StageContext& ctx) override {
+    auto b = ctx.input<TestValue>("b");
+    ctx.results().count(b ? "with_b" : "without_b");
+    ctx.output("sum", TestValue{ctx.input<TestValue>("a")->value + (b ? b->value : 0)});
+  }
+};
+
+class EveryOther final : public plexus::Stage {
+ public:
+  static plexus::StageContract contract() {
+    return ContractBuilder("every_other", StageKind::filter)
+        .doc("Passes its input on even frames and produces nothing on odd frames.")
+        .input<TestValue>("value", "a number")
+        .output<TestValue>("value", "the same number, on even frames only")
+        .build();
+  }
+  void process(plexus::StageContext& ctx) override {
+    if (ctx.frame() % 2 == 0) ctx.output("value", ctx.input<TestValue>("value"));
+  }
+};
+
+class FailOn final : public plexus::Stage {
+ public:
+  static plexus::StageContract contract() {
+    return ContractBuilder("fail_on", StageKind::filter)
+        .doc("Passes its input on, but throws on the frames listed in `frames`.")
+        .input<TestValue>("value", "a number")
+        .output<TestValue>("value", "the same number")
+        .param(ParamSpec::numbers("frames", {}).doc("frame numbers on which to throw"))
+        .param(ParamSpec::input_path("must_exist").doc("when set, a file configure() checks"))
+        .build();
+  }
+  void configure(const plexus::Params& p) override {
+    for (double f : p.numbers("frames")) frames_.push_back(std::int64_t(f));
+    if (p.has("must_exist") && !std::ifstream(p.path("must_exist")))
+      throw plexus::ParamError("must_exist", "no such file: " + p.path("must_exist").string());
+  }
+  void process(plexus::StageContext& ctx) override {
+    for (auto f : frames_)
+      if (f == ctx.frame()) throw plexus::Error("planned failure");
+    ctx.output("value", ctx.input<TestValue>("value"));
+  }
+
+ private:
+  std::vector<std::int64_t> frames_;
+};
+
+class TextSink final : public plexus::Stage {
+ public:
+  static plexus::StageContract contract() {
+    return ContractBuilder("text_sink", StageKind::sink)
+        .doc("Writes `frame N: value` per frame to `path` and counts lines in its results.")
+        .input<TestValue>("value", "the number to write")
+        .param(ParamSpec::output_path("path", "values.txt").doc("output file"))
+        .param(ParamSpec::integer("delay_ms", 0).range(0, 10000).unit("ms").doc("sleep per frame"))
+        .build();
+  }
+  void configure(const plexus::Params& p) override {
+    out_.open(p.path("path"), std::ios::trunc);
+    if (!out_) throw plexus::ParamError("path", "cannot open " + p.path("path").string());
+    delay_ = p.integer("delay_ms");
+  }
+  void process(plexus::StageContext& ctx) override {
+    pause(delay_);
+    out_ << "frame " << ctx.frame() << ": " << ctx.input<TestValue>("value")->value << "\n";
+    ctx.results().count("lines");
+    ctx.results().record("value", double(ctx.input<TestValue>("value")->value));
+  }
+  void finish(plexus::Results& results) override {
+    out_.flush();
+    results.set("finished", "yes");
+  }
+
+ private:
+  std::ofstream out_;
+  std::int64_t delay_ = 0;
+};
+
+plexus::PluginManifest manifest() {
+  plexus::PluginManifest m("test_stages", "1.2.3");
+  m.stage<CounterSource>().stage<Accumulate>().stage<Add>().stage<EveryOther>().stage<FailOn>()
+      .stage<TextSink>();
+  m.port_type<TestValue>("an integer, for the framework's tests");
+  return m;
+}
+
+}  // namespace
+
+PLEXUS_PLUGIN(manifest)
