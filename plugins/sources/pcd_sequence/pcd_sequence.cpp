@@ -1,0 +1,178 @@
+// pcd_sequence.cpp — the pcd_sequence source stage and the plugin's manifest.
+#include "pcd_sequence.hpp"
+
+#include <fnmatch.h>
+
+#include <algorithm>
+#include <memory>
+#include <string>
+#include <system_error>
+#include <thread>
+
+#include <plexus/error.hpp>
+#include <plexus/plugin.hpp>
+#include <plexus/types/cloud.hpp>
+#include <plexus/types/labels.hpp>
+#include <plexus/types/pose.hpp>
+
+namespace pcd_sequence {
+
+namespace fs = std::filesystem;
+
+namespace {
+constexpr const char* kCameraFrame = "camera";
+// The frame rate assumed for stamps when neither the poses file nor rate_hz gives time.
+constexpr double kDefaultStampRateHz = 30.0;
+}  // namespace
+
+std::vector<fs::path> list_pcd_files(const fs::path& path) {
+  std::error_code ec;
+  fs::path folder = path;
+  std::string pattern = "*.pcd";
+  if (!fs::is_directory(path, ec)) {
+    folder = path.parent_path();
+    pattern = path.filename().string();
+    if (folder.empty()) folder = ".";
+    if (!fs::is_directory(folder, ec))
+      throw plexus::ParamError("path", "folder '" + folder.string() + "' (of path '" +
+                                           path.string() + "') does not exist");
+  }
+  std::vector<fs::path> files;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (::fnmatch(pattern.c_str(), name.c_str(), FNM_PERIOD) != 0) continue;
+    std::error_code type_ec;
+    if (fs::is_regular_file(it->path(), type_ec)) files.push_back(it->path());
+  }
+  if (ec)
+    throw plexus::ParamError("path", "cannot list folder '" + folder.string() + "': " + ec.message());
+  if (files.empty())
+    throw plexus::ParamError("path", "no PCD files match '" + (folder / pattern).string() + "'");
+  std::sort(files.begin(), files.end(), [](const fs::path& a, const fs::path& b) {
+    return a.filename().string() < b.filename().string();
+  });
+  return files;
+}
+
+plexus::StageContract PcdSequence::contract() {
+  using plexus::ParamSpec;
+  return plexus::ContractBuilder("pcd_sequence", plexus::StageKind::source)
+      .doc("Replays PCD files (ascii, binary, binary_compressed) one per frame, in lexicographic "
+           "order of their names, with optional world-from-camera poses from a TUM-ordered file "
+           "and the files' `label` field as ground truth.")
+      .output<plexus::Cloud>("cloud",
+                             "x, y, z of the file in frame \"camera\"; organized (width x height, "
+                             "NaN kept) when the file is")
+      .output<plexus::Pose>("pose", "world from camera, from `poses`; only when `poses` is given")
+      .output<plexus::Labels>("labels",
+                              "the file's `label` field, one per cloud point; only for files "
+                              "that have one")
+      .param(ParamSpec::input_path("path").required().doc(
+          "a folder (all *.pcd in it) or a glob on the file name, e.g. data/learn*.pcd"))
+      .param(ParamSpec::input_path("poses").doc(
+          "one pose per file, in order: 'stamp tx ty tz qx qy qz qw' (TUM) or the 7 columns "
+          "without stamp; world from camera; '#' lines and blank lines skipped"))
+      .param(ParamSpec::boolean("loop", false).doc("start again after the last file"))
+      .param(ParamSpec::real("rate_hz", 0.0).unit("Hz").at_least(0.0).doc(
+          "at most this many frames per second (sleeps); 0 = as fast as possible"))
+      .build();
+}
+
+void PcdSequence::configure(const plexus::Params& params) {
+  files_ = list_pcd_files(params.path("path"));
+  loop_ = params.boolean("loop");
+  rate_hz_ = params.real("rate_hz");
+  poses_.clear();
+  if (params.has("poses")) {
+    try {
+      poses_ = read_pose_file(params.path("poses"));
+    } catch (const plexus::Error& e) {  // reported at the `poses` line of the pipeline file
+      throw plexus::ParamError("poses", e.what());
+    }
+    if (poses_.size() < files_.size())
+      throw plexus::ParamError(
+          "poses", params.path("poses").string() + " has " + std::to_string(poses_.size()) +
+                       " poses but path matches " + std::to_string(files_.size()) +
+                       " PCD files (one pose per file, in file order)");
+    poses_.resize(files_.size());
+  }
+  lap_stamp_shift_ = 0.0;
+  if (!poses_.empty() && poses_.front().stamp) {
+    const double first = *poses_.front().stamp, last = *poses_.back().stamp;
+    const double step = files_.size() > 1 ? (last - first) / static_cast<double>(files_.size() - 1)
+                                          : 1.0 / (rate_hz_ > 0 ? rate_hz_ : kDefaultStampRateHz);
+    lap_stamp_shift_ = last - first + step;
+  }
+  next_file_ = 0;
+  lap_ = 0;
+  frames_emitted_ = 0;
+}
+
+double PcdSequence::stamp_of_frame(std::size_t file_index) const {
+  if (!poses_.empty() && poses_[file_index].stamp)
+    return *poses_[file_index].stamp + static_cast<double>(lap_) * lap_stamp_shift_;
+  return static_cast<double>(frames_emitted_) / (rate_hz_ > 0 ? rate_hz_ : kDefaultStampRateHz);
+}
+
+void PcdSequence::wait_for_rate() {
+  if (rate_hz_ <= 0) return;
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(1.0 / rate_hz_));
+  auto now = std::chrono::steady_clock::now();
+  if (frames_emitted_ > 0 && now < next_due_) {
+    std::this_thread::sleep_until(next_due_);
+    now = next_due_;
+  }
+  next_due_ = std::max(now, next_due_) + period;
+}
+
+void PcdSequence::process(plexus::StageContext& ctx) {
+  if (next_file_ == files_.size()) {
+    if (!loop_) {
+      ctx.end_of_stream();
+      return;
+    }
+    next_file_ = 0;
+    ++lap_;
+  }
+  wait_for_rate();
+
+  // Advance first: with on_error: skip_frame, a broken file is skipped, not read forever.
+  const std::size_t index = next_file_++;
+  const double stamp = stamp_of_frame(index);
+  ++frames_emitted_;
+
+  auto cloud = std::make_shared<plexus::Cloud>();
+  auto labels = std::make_shared<plexus::Labels>();
+  const bool has_labels = reader_.read(files_[index], cloud->points, labels->values);
+  cloud->frame_id = kCameraFrame;
+  cloud->stamp = stamp;
+  ctx.output<plexus::Cloud>("cloud", std::shared_ptr<const plexus::Cloud>(std::move(cloud)));
+  if (has_labels) {
+    labels->frame_id = kCameraFrame;
+    labels->stamp = stamp;
+    ctx.output<plexus::Labels>("labels", std::shared_ptr<const plexus::Labels>(std::move(labels)));
+  }
+  if (!poses_.empty()) {
+    plexus::Pose pose;
+    pose.world_from_sensor = poses_[index].world_from_camera;
+    pose.frame_id = plexus::kWorldFrame;
+    pose.sensor_frame_id = kCameraFrame;
+    pose.stamp = stamp;
+    ctx.output("pose", std::move(pose));
+  }
+  ctx.results().count("frames");
+  ctx.results().set("files", static_cast<double>(files_.size()));
+}
+
+}  // namespace pcd_sequence
+
+namespace {
+plexus::PluginManifest pcd_sequence_manifest() {
+  plexus::PluginManifest m("pcd_sequence", "0.1.0");
+  m.stage<pcd_sequence::PcdSequence>();
+  return m;
+}
+}  // namespace
+
+PLEXUS_PLUGIN(pcd_sequence_manifest)

@@ -1,0 +1,55 @@
+// pcd_sequence.hpp — the `pcd_sequence` source: replays a folder (or glob) of PCD files.
+//
+//   source:
+//     use: pcd_sequence
+//     params: { path: ../../shared/data/mosd_learn/learn*.pcd, loop: true, rate_hz: 15 }
+//     # outputs: cloud (frame "camera"), pose (with `poses`), labels (when files have `label`)
+//
+// One file per tick in plain lexicographic order of the file names (learn10.pcd comes before
+// learn2.pcd; name files with zero-padded numbers). With `poses`, line k of that file is the
+// world-from-camera pose of the k-th file. See README.md for the stamp rules.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include <plexus/stage.hpp>
+
+#include "pcd_reader.hpp"
+#include "pose_file.hpp"
+
+namespace pcd_sequence {
+
+// The files `path` names, sorted by file name (plain byte order): every `*.pcd` in it when it
+// is a folder, otherwise the regular files of its parent folder whose name matches its last
+// component as a shell glob (fnmatch: * ? [...]; a leading '.' is matched only explicitly).
+// Throws plexus::ParamError on "path" when the folder does not exist or nothing matches.
+std::vector<std::filesystem::path> list_pcd_files(const std::filesystem::path& path);
+
+class PcdSequence final : public plexus::Stage {
+ public:
+  static plexus::StageContract contract();
+  void configure(const plexus::Params& params) override;
+  void process(plexus::StageContext& ctx) override;
+
+ private:
+  // The stamp of file `file_index` on the current lap; frames_emitted_ frames came before.
+  double stamp_of_frame(std::size_t file_index) const;
+  void wait_for_rate();
+
+  std::vector<std::filesystem::path> files_;
+  std::vector<StampedPose> poses_;   // empty without `poses`; else at least one per file
+  bool loop_ = false;
+  double rate_hz_ = 0.0;
+  double lap_stamp_shift_ = 0.0;     // added per lap to file stamps, so time never runs back
+
+  std::size_t next_file_ = 0;
+  std::int64_t lap_ = 0;
+  std::int64_t frames_emitted_ = 0;
+  std::chrono::steady_clock::time_point next_due_;
+  PcdReader reader_;
+};
+
+}  // namespace pcd_sequence

@@ -1,0 +1,815 @@
+// pcd_sequence_test.cpp — the PCD reader against pcl::io::loadPCDFile, the pose file parser,
+// and the pcd_sequence source run through StageHarness exactly as a pipeline loads it.
+#include <stdlib.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/conversions.h>
+#include <pcl/io/lzf.h>
+#include <pcl/io/pcd_io.h>
+
+#include "pcd_reader.hpp"
+#include "pcd_sequence.hpp"
+#include "pose_file.hpp"
+#include "plexus/error.hpp"
+#include "plexus/testing/gtest.hpp"
+#include "plexus/types/cloud.hpp"
+#include "plexus/types/labels.hpp"
+#include "plexus/types/pose.hpp"
+
+namespace fs = std::filesystem;
+using pcd_sequence::PcdReader;
+using plexus::testing::StageHarness;
+
+namespace {
+
+std::uint32_t bits(float f) {
+  std::uint32_t u;
+  std::memcpy(&u, &f, 4);
+  return u;
+}
+
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+void write_file(const fs::path& file, const std::string& bytes) {
+  std::ofstream out(file, std::ios::binary);
+  out << bytes;
+}
+
+// The message of the plexus::Error `f` throws; fails the test when it throws none.
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const plexus::Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no plexus::Error thrown";
+  return {};
+}
+
+// Reads `file` with PcdReader and with pcl::io::loadPCDFile and requires the same cloud: size,
+// organization, every x, y, z bit for bit (NaN where PCL has NaN), viewpoint, density, and
+// the labels PCL reads into PointXYZL. Returns the number of NaN points.
+std::size_t expect_same_as_pcl(const fs::path& file) {
+  pcl::PointCloud<pcl::PointXYZ> expected;
+  EXPECT_EQ(pcl::io::loadPCDFile(file.string(), expected), 0) << file;
+  PcdReader reader;
+  pcl::PointCloud<pcl::PointXYZ> got;
+  std::vector<std::uint32_t> labels;
+  const bool has_labels = reader.read(file, got, labels);
+
+  EXPECT_EQ(got.width, expected.width);
+  EXPECT_EQ(got.height, expected.height);
+  EXPECT_EQ(got.size(), expected.size());
+  EXPECT_EQ(got.is_dense, expected.is_dense);
+  EXPECT_EQ(got.sensor_origin_, expected.sensor_origin_);
+  EXPECT_EQ(got.sensor_orientation_.coeffs(), expected.sensor_orientation_.coeffs());
+  std::size_t differing = 0, nan_points = 0;
+  std::size_t first_difference = got.size();
+  for (std::size_t i = 0; i < std::min(got.size(), expected.size()); ++i) {
+    const auto& a = got[i];
+    const auto& b = expected[i];
+    if (bits(a.x) != bits(b.x) || bits(a.y) != bits(b.y) || bits(a.z) != bits(b.z)) {
+      if (differing++ == 0) first_difference = i;
+    }
+    nan_points += std::isnan(b.x) ? 1 : 0;
+  }
+  EXPECT_EQ(differing, 0u) << "first at point " << first_difference;
+
+  pcl::PCLPointCloud2 blob;
+  EXPECT_EQ(pcl::io::loadPCDFile(file.string(), blob), 0);
+  bool pcl_has_label = false;
+  for (const auto& f : blob.fields) pcl_has_label |= f.name == "label";
+  EXPECT_EQ(has_labels, pcl_has_label);
+  if (pcl_has_label) {
+    pcl::PointCloud<pcl::PointXYZL> expected_labels;
+    EXPECT_EQ(pcl::io::loadPCDFile(file.string(), expected_labels), 0);
+    EXPECT_EQ(labels.size(), expected_labels.size());
+    std::size_t label_differences = 0;
+    for (std::size_t i = 0; i < std::min(labels.size(), expected_labels.size()); ++i)
+      label_differences += labels[i] != expected_labels[i].label ? 1 : 0;
+    EXPECT_EQ(label_differences, 0u);
+  } else {
+    EXPECT_TRUE(labels.empty());
+  }
+  return nan_points;
+}
+
+class TempDir : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string pattern = (fs::temp_directory_path() / "pcd_sequence_test_XXXXXX").string();
+    ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
+    dir_ = pattern;
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  // A copy of the first `bytes` bytes of `file` in the temp dir.
+  fs::path truncated_copy(const fs::path& file, std::size_t bytes) {
+    const fs::path out = dir_ / ("truncated_" + file.filename().string());
+    write_file(out, slurp(file).substr(0, bytes));
+    return out;
+  }
+  // A one-row cloud whose first point's x is `id`, saved binary as `name`.
+  void write_tagged(const std::string& name, float id) {
+    pcl::PointCloud<pcl::PointXYZ> c;
+    c.push_back({id, 0.5f, 2.0f});
+    c.push_back({id, -0.5f, 2.5f});
+    ASSERT_EQ(pcl::io::savePCDFileBinary((dir_ / name).string(), c), 0);
+  }
+  std::string params(const std::string& extra = "") const {
+    return "{path: '" + dir_.string() + "'" + (extra.empty() ? "" : ", " + extra) + "}";
+  }
+  fs::path dir_;
+};
+
+// ---------------------------------------------------------------- the reader against PCL
+
+TEST(PcdReader, MatchesPclOnLolaBinaryXyz) {
+  PLEXUS_REQUIRE_SHARED_DATA(dir, "lola_recording");
+  const std::size_t nans = expect_same_as_pcl(dir / "cloud_0000.pcd");
+  EXPECT_GT(nans, 0u) << "the recording has no-return pixels; the check must cover NaN";
+}
+
+TEST(PcdReader, MatchesPclOnMosdBinaryCompressedWithLabels) {
+  PLEXUS_REQUIRE_SHARED_DATA(dir, "mosd_learn");
+  EXPECT_GT(expect_same_as_pcl(dir / "learn0.pcd"), 0u);
+}
+
+TEST(PcdReader, MatchesPclOnFivePeopleBinaryCompressedXyzRgba) {
+  PLEXUS_REQUIRE_SHARED_DATA(dir, "pcl_samples");
+  expect_same_as_pcl(dir / "five_people.pcd");
+}
+
+TEST(PcdReader, MosdLabelsAreZeroExactlyOnNanPoints) {
+  PLEXUS_REQUIRE_SHARED_DATA(dir, "mosd_learn");
+  PcdReader reader;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::vector<std::uint32_t> labels;
+  ASSERT_TRUE(reader.read(dir / "learn0.pcd", cloud, labels));
+  EXPECT_EQ(cloud.width, 640u);
+  EXPECT_EQ(cloud.height, 480u);
+  std::size_t objects = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (std::isnan(cloud[i].x)) {
+      EXPECT_EQ(labels[i], 0u) << i;
+    }
+    objects += labels[i] >= 20 ? 1 : 0;
+  }
+  EXPECT_GT(objects, 1000u);
+}
+
+TEST_F(TempDir, ReaderMatchesPclOnAsciiWrittenByPcl) {
+  pcl::PointCloud<pcl::PointXYZL> c(8, 6);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> coord(-5.0f, 5.0f);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    c[i].x = coord(rng);
+    c[i].y = coord(rng) * 1e-3f;
+    c[i].z = coord(rng) * 1e3f;
+    c[i].label = static_cast<std::uint32_t>(rng() % 100000);
+  }
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  c[3].x = c[3].y = c[3].z = nan;
+  c[17].x = c[17].y = c[17].z = nan;
+  c[5].x = -0.0f;
+  c[6].y = 1e-30f;
+  c[7].z = 3.0e38f;
+  c[8].label = 4294967295u;
+  c.is_dense = false;
+  const fs::path file = dir_ / "ascii.pcd";
+  ASSERT_EQ(pcl::io::savePCDFileASCII(file.string(), c), 0);
+  ASSERT_NE(slurp(file).find("DATA ascii"), std::string::npos);
+  EXPECT_EQ(expect_same_as_pcl(file), 2u);
+}
+
+TEST_F(TempDir, ReaderMatchesPclOnBinaryAndCompressedWithPadding) {
+  // toPCLPointCloud2 of PointXYZL leaves gaps between z and label and after label, which PCL
+  // writes as "_" fields: raw in binary, left out of binary_compressed.
+  pcl::PointCloud<pcl::PointXYZL> c(5, 4);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    c[i].x = 0.1f * i;
+    c[i].y = -0.2f * i;
+    c[i].z = 1.0f + 0.3f * i;
+    c[i].label = 100 + i;
+  }
+  c[2].x = c[2].y = c[2].z = std::numeric_limits<float>::quiet_NaN();
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(c, blob);
+  pcl::PCDWriter writer;
+  const fs::path binary = dir_ / "padded_binary.pcd";
+  const fs::path compressed = dir_ / "padded_compressed.pcd";
+  ASSERT_EQ(writer.writeBinary(binary.string(), blob), 0);
+  ASSERT_EQ(writer.writeBinaryCompressed(compressed.string(), blob), 0);
+  EXPECT_NE(slurp(binary).find("\nFIELDS x y z _ label _\n"), std::string::npos)
+      << "expected padding fields";
+  EXPECT_EQ(expect_same_as_pcl(binary), 1u);
+  EXPECT_EQ(expect_same_as_pcl(compressed), 1u);
+}
+
+TEST_F(TempDir, ReaderSkipsPaddingColumnsInCompressed) {
+  // PCL's writer leaves "_" out of binary_compressed headers. Its reader means to skip "_"
+  // columns when unpacking but checks the unpacked size against a size that includes them, so
+  // it misreads such a file (with a warning); there is no reference to compare with. This
+  // reader expects no data for "_" columns, as PCL's unpacking loop does.
+  const std::size_t n = 6;
+  std::vector<float> xs, ys, zs;
+  std::vector<std::uint32_t> ls;
+  for (std::size_t i = 0; i < n; ++i) {
+    xs.push_back(0.5f * i);
+    ys.push_back(-1.0f * i);
+    zs.push_back(2.0f + i);
+    ls.push_back(static_cast<std::uint32_t>(7 * i));
+  }
+  std::string unpacked;
+  for (const auto* column : {&xs, &ys, &zs})
+    unpacked.append(reinterpret_cast<const char*>(column->data()), 4 * n);
+  unpacked.append(reinterpret_cast<const char*>(ls.data()), 4 * n);
+  std::string packed(unpacked.size() * 2 + 16, '\0');
+  const unsigned int packed_size = pcl::lzfCompress(unpacked.data(), unpacked.size(),
+                                                    packed.data(), packed.size());
+  ASSERT_GT(packed_size, 0u);
+  std::string file_bytes =
+      "VERSION 0.7\nFIELDS x _ y z label\nSIZE 4 4 4 4 4\nTYPE F U F F U\nCOUNT 1 3 1 1 1\n"
+      "WIDTH 3\nHEIGHT 2\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 6\nDATA binary_compressed\n";
+  const std::uint32_t sizes[2] = {packed_size, static_cast<std::uint32_t>(unpacked.size())};
+  file_bytes.append(reinterpret_cast<const char*>(sizes), 8);
+  file_bytes.append(packed.data(), packed_size);
+  const fs::path file = dir_ / "padded.pcd";
+  write_file(file, file_bytes);
+  PcdReader reader;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::vector<std::uint32_t> labels;
+  ASSERT_TRUE(reader.read(file, cloud, labels));
+  EXPECT_EQ(cloud[4].y, -4.0f);
+  EXPECT_EQ(cloud[5].z, 7.0f);
+  EXPECT_EQ(labels[3], 21u);
+}
+
+TEST_F(TempDir, ReaderConvertsSmallIntegerLabelTypes) {
+  const fs::path file = dir_ / "u2.pcd";
+  write_file(file,
+             "# hand-written\nVERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 2\nTYPE F F F U\n"
+             "COUNT 1 1 1 1\nWIDTH 3\nHEIGHT 1\nVIEWPOINT 1 2 3 1 0 0 0\nPOINTS 3\nDATA ascii\n"
+             "1 2 3 65535\n\n+4.5 nan -6e-1 0\r\n7 8 9 12\n");
+  PcdReader reader;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::vector<std::uint32_t> labels;
+  ASSERT_TRUE(reader.read(file, cloud, labels));
+  ASSERT_EQ(cloud.size(), 3u);
+  EXPECT_EQ(labels, (std::vector<std::uint32_t>{65535, 0, 12}));
+  EXPECT_EQ(cloud[1].x, 4.5f);
+  EXPECT_TRUE(std::isnan(cloud[1].y));
+  EXPECT_EQ(cloud[1].z, -0.6f);
+  EXPECT_FALSE(cloud.is_dense);
+  EXPECT_EQ(cloud.sensor_origin_.head<3>(), Eigen::Vector3f(1, 2, 3));
+
+  const fs::path big = dir_ / "u2_overflow.pcd";
+  std::string text = slurp(file);
+  text.replace(text.find("65535"), 5, "65536");
+  write_file(big, text);
+  EXPECT_NE(error_of([&] { reader.read(big, cloud, labels); }).find("outside its TYPE U SIZE 2"),
+            std::string::npos);
+}
+
+TEST_F(TempDir, ReaderClearsLabelsForFilesWithout) {
+  write_tagged("plain.pcd", 1.0f);
+  PcdReader reader;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::vector<std::uint32_t> labels{1, 2, 3};
+  EXPECT_FALSE(reader.read(dir_ / "plain.pcd", cloud, labels));
+  EXPECT_TRUE(labels.empty());
+  EXPECT_EQ(cloud.size(), 2u);
+}
+
+TEST(LzfDecompress, AgreesWithPclOnRandomStreams) {
+  std::mt19937 rng(3);
+  for (int round = 0; round < 200; ++round) {
+    // Repeats at many distances and lengths, with noise, so every decoder branch is taken.
+    std::vector<unsigned char> data(1 + rng() % 20000);
+    for (std::size_t i = 0; i < data.size(); ++i) {
+      const std::size_t distance = 1 + rng() % (round % 3 == 0 ? 4 : 300);
+      data[i] = (i >= distance && rng() % 8 != 0) ? data[i - distance]
+                                                   : static_cast<unsigned char>(rng() % (round % 5 + 2));
+    }
+    std::vector<unsigned char> packed(data.size() * 2 + 64);
+    const unsigned int packed_size = pcl::lzfCompress(data.data(), data.size(), packed.data(),
+                                                      packed.size());
+    ASSERT_GT(packed_size, 0u);
+    std::vector<unsigned char> ours(data.size()), theirs(data.size());
+    ASSERT_EQ(pcd_sequence::lzf_decompress(packed.data(), packed_size, ours.data(), ours.size()),
+              data.size())
+        << round;
+    ASSERT_EQ(pcl::lzfDecompress(packed.data(), packed_size, theirs.data(), theirs.size()),
+              data.size());
+    ASSERT_EQ(ours, data) << round;
+    ASSERT_EQ(theirs, data) << round;
+    // One byte too little room, or the stream cut short: an error, never a write past the end.
+    std::vector<unsigned char> small(data.size() - (data.size() > 1 ? 1 : 0));
+    if (small.size() < data.size()) {
+      EXPECT_EQ(pcd_sequence::lzf_decompress(packed.data(), packed_size, small.data(), small.size()),
+                0u);
+    }
+  }
+}
+
+TEST(LzfDecompress, RefusesCorruptStreams) {
+  unsigned char out[64];
+  const unsigned char reference_before_start[] = {0x00, 'a', 0x20, 0x05};  // distance 6 > 1
+  EXPECT_EQ(pcd_sequence::lzf_decompress(reference_before_start, 4, out, 64), 0u);
+  const unsigned char literal_past_input[] = {0x05, 'a', 'b'};
+  EXPECT_EQ(pcd_sequence::lzf_decompress(literal_past_input, 3, out, 64), 0u);
+  const unsigned char reference_without_distance[] = {0x00, 'a', 0x20};
+  EXPECT_EQ(pcd_sequence::lzf_decompress(reference_without_distance, 3, out, 64), 0u);
+  const unsigned char fine[] = {0x01, 'a', 'b', 0x40, 0x01};  // "ab" then 4 bytes from 2 back
+  ASSERT_EQ(pcd_sequence::lzf_decompress(fine, 5, out, 64), 6u);
+  EXPECT_EQ(std::string(reinterpret_cast<char*>(out), 6), "ababab");
+}
+
+// ---------------------------------------------------------------- malformed files
+
+TEST_F(TempDir, TruncatedBinaryNamesExpectedAndPresentBytes) {
+  PLEXUS_REQUIRE_SHARED_DATA(dir, "lola_recording");
+  const fs::path file = truncated_copy(dir / "cloud_0000.pcd", 100000);
+  PcdReader reader;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::vector<std::uint32_t> labels;
+  const std::string message = error_of([&] { reader.read(file, cloud, labels); });
+  EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+  EXPECT_NE(message.find("truncated"), std::string::npos) << message;
+  EXPECT_NE(message.find("expected 3686400 bytes"), std::string::npos) << message;
+  EXPECT_NE(message.find("found " + std::to_string(100000 - 173)), std::string::npos) << message;
+}
+
+TEST_F(TempDir, TruncatedCompressedIsAnError) {
+  PLEXUS_REQUIRE_SHARED_DATA(dir, "mosd_learn");
+  PcdReader reader;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::vector<std::uint32_t> labels;
+  for (std::size_t bytes : {std::size_t{190}, std::size_t{5000}, std::size_t{1000000}}) {
+    const fs::path file = truncated_copy(dir / "learn0.pcd", bytes);
+    const std::string message = error_of([&] { reader.read(file, cloud, labels); });
+    EXPECT_NE(message.find("truncated"), std::string::npos) << bytes << ": " << message;
+  }
+}
+
+TEST_F(TempDir, TruncatedAsciiCountsPoints) {
+  pcl::PointCloud<pcl::PointXYZ> c(10, 1);
+  const fs::path full = dir_ / "full_ascii.pcd";
+  ASSERT_EQ(pcl::io::savePCDFileASCII(full.string(), c), 0);
+  const std::string text = slurp(full);
+  std::size_t cut = text.find("DATA ascii\n") + 11;
+  for (int line = 0; line < 4; ++line) cut = text.find('\n', cut) + 1;
+  const fs::path file = truncated_copy(full, cut);
+  PcdReader reader;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::vector<std::uint32_t> labels;
+  const std::string message = error_of([&] { reader.read(file, cloud, labels); });
+  EXPECT_NE(message.find("truncated ascii data: expected 10 points, found 4"), std::string::npos)
+      << message;
+}
+
+TEST_F(TempDir, HeaderErrorsSayWhatIsWrong) {
+  const std::string good =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6\n";
+  auto error_for = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    const fs::path file = dir_ / "bad.pcd";
+    write_file(file, text);
+    PcdReader reader;
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    std::vector<std::uint32_t> labels;
+    return error_of([&] { reader.read(file, cloud, labels); });
+  };
+  EXPECT_NE(error_for("SIZE 4 4 4\n", "").find("no SIZE line"), std::string::npos);
+  EXPECT_NE(error_for("TYPE F F F\n", "").find("no TYPE line"), std::string::npos);
+  EXPECT_NE(error_for("FIELDS x y z\n", "").find("no FIELDS line"), std::string::npos);
+  EXPECT_NE(error_for("HEIGHT 1\n", "").find("no HEIGHT line"), std::string::npos);
+  EXPECT_NE(error_for("DATA ascii\n", "").find("unknown header line 10 '1 2 3'"), std::string::npos);
+  EXPECT_NE(error_for("FIELDS x y z", "FIELDS x y w").find("no z field (FIELDS x y w)"),
+            std::string::npos);
+  EXPECT_NE(error_for("SIZE 4 4 4", "SIZE 4 4").find("3 FIELDS but 2 SIZE values"),
+            std::string::npos);
+  EXPECT_NE(error_for("TYPE F F F", "TYPE F F U").find("z must be TYPE F SIZE 4 COUNT 1"),
+            std::string::npos);
+  EXPECT_NE(error_for("POINTS 2", "POINTS 3").find("size mismatch: POINTS 3 but WIDTH 2 x HEIGHT 1"),
+            std::string::npos);
+  EXPECT_NE(error_for("WIDTH 2", "WIDTH two").find("needs one non-negative integer"),
+            std::string::npos);
+  EXPECT_NE(error_for("DATA ascii", "DATA binary_lz4").find("unknown format"), std::string::npos);
+  EXPECT_NE(error_for("4 5 6\n", "4 555\n").find("line 12 has 2 values"), std::string::npos);
+  EXPECT_NE(error_for("4 5 6\n", "4 x 6\n").find("not a number"), std::string::npos);
+  EXPECT_NE(error_for("4 5 6\n", "4 5 6\n7 8 9\n").find("more points than POINTS 2"),
+            std::string::npos);
+  EXPECT_NE(error_for("HEIGHT 1\n", "HEIGHT 1\nBOGUS 1\n").find("unknown header line 8 'BOGUS 1'"),
+            std::string::npos);
+  EXPECT_NE(error_for("DATA ascii\n1 2 3\n4 5 6\n", "DATA asc").find("truncated header"),
+            std::string::npos);
+
+  const fs::path file = dir_ / "good.pcd";
+  write_file(file, good);
+  PcdReader reader;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::vector<std::uint32_t> labels;
+  ASSERT_NO_THROW(reader.read(file, cloud, labels));
+  EXPECT_EQ(cloud[1].y, 5.0f);
+}
+
+TEST_F(TempDir, HugePointCountsAreDataErrorsNotAllocations) {
+  const std::string header =
+      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 100000000\nHEIGHT 1\nPOINTS 100000000\n";
+  PcdReader reader;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::vector<std::uint32_t> labels;
+  auto error_for = [&](const std::string& body) {
+    write_file(dir_ / "huge.pcd", header + body);
+    return error_of([&] { reader.read(dir_ / "huge.pcd", cloud, labels); });
+  };
+  EXPECT_NE(error_for("DATA binary\n0123456789ab").find("expected 1200000000 bytes after the header, found 12"),
+            std::string::npos);
+  EXPECT_NE(error_for("DATA ascii\n1 2 3\n").find("expected 100000000 points, found 1"),
+            std::string::npos);
+  std::string sizes(8, '\0');
+  const std::uint32_t values[2] = {16, 1200000000u};
+  std::memcpy(&sizes[0], values, 8);
+  EXPECT_NE(error_for("DATA binary_compressed\n" + sizes + std::string(16, '\0'))
+                .find("compressed size inconsistent: 16 compressed bytes cannot unpack"),
+            std::string::npos);
+}
+
+TEST_F(TempDir, CorruptedFilesNeverCrash) {
+  // Random byte damage to small files of every format: each read either succeeds or throws
+  // plexus::Error; anything else (another exception, a crash) fails the test.
+  pcl::PointCloud<pcl::PointXYZL> c(6, 5);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    c[i].x = 0.25f * i;
+    c[i].y = 1.0f;
+    c[i].z = -0.5f * (i % 7);
+    c[i].label = i % 3;
+  }
+  ASSERT_EQ(pcl::io::savePCDFileASCII((dir_ / "a.pcd").string(), c), 0);
+  ASSERT_EQ(pcl::io::savePCDFileBinary((dir_ / "b.pcd").string(), c), 0);
+  ASSERT_EQ(pcl::io::savePCDFileBinaryCompressed((dir_ / "c.pcd").string(), c), 0);
+  std::mt19937 rng(11);
+  PcdReader reader;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::vector<std::uint32_t> labels;
+  int errors = 0, reads = 0;
+  for (const char* name : {"a.pcd", "b.pcd", "c.pcd"}) {
+    const std::string original = slurp(dir_ / name);
+    for (int round = 0; round < 200; ++round) {
+      std::string damaged = original;
+      const int flips = 1 + static_cast<int>(rng() % 4);
+      for (int k = 0; k < flips; ++k)
+        damaged[rng() % damaged.size()] = static_cast<char>(rng() % 256);
+      if (round % 10 == 0) damaged.resize(rng() % damaged.size());
+      write_file(dir_ / "damaged.pcd", damaged);
+      try {
+        reader.read(dir_ / "damaged.pcd", cloud, labels);
+        ++reads;
+        EXPECT_EQ(cloud.size(), static_cast<std::size_t>(cloud.width) * cloud.height);
+      } catch (const plexus::Error& e) {
+        ++errors;
+        EXPECT_NE(std::string(e.what()).find("damaged.pcd: "), std::string::npos) << e.what();
+      }
+    }
+  }
+  EXPECT_GT(errors, 60);
+  EXPECT_GT(reads, 10);
+}
+
+TEST_F(TempDir, MissingFileIsNamed) {
+  PcdReader reader;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::vector<std::uint32_t> labels;
+  const fs::path file = dir_ / "absent.pcd";
+  const std::string message = error_of([&] { reader.read(file, cloud, labels); });
+  EXPECT_EQ(message, file.string() + ": no such file");
+}
+
+TEST_F(TempDir, InconsistentCompressedSizesAreErrors) {
+  PLEXUS_REQUIRE_SHARED_DATA(dir, "mosd_learn");
+  const std::string original = slurp(dir / "learn0.pcd");
+  const std::size_t sizes_at = original.find("DATA binary_compressed\n") + 23;
+  std::uint32_t compressed = 0, uncompressed = 0;
+  std::memcpy(&compressed, original.data() + sizes_at, 4);
+  std::memcpy(&uncompressed, original.data() + sizes_at + 4, 4);
+  ASSERT_EQ(uncompressed, 307200u * 20u);
+  PcdReader reader;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::vector<std::uint32_t> labels;
+
+  std::string wrong_unpacked = original;
+  const std::uint32_t smaller = uncompressed - 4;
+  std::memcpy(&wrong_unpacked[sizes_at + 4], &smaller, 4);
+  write_file(dir_ / "a.pcd", wrong_unpacked);
+  std::string message = error_of([&] { reader.read(dir_ / "a.pcd", cloud, labels); });
+  EXPECT_NE(message.find("compressed size inconsistent"), std::string::npos) << message;
+  EXPECT_NE(message.find("6143996"), std::string::npos) << message;
+
+  std::string short_stream = original;
+  const std::uint32_t fewer = compressed - 1000;
+  std::memcpy(&short_stream[sizes_at], &fewer, 4);
+  write_file(dir_ / "b.pcd", short_stream);
+  message = error_of([&] { reader.read(dir_ / "b.pcd", cloud, labels); });
+  EXPECT_NE(message.find("compressed size inconsistent"), std::string::npos) << message;
+}
+
+// ---------------------------------------------------------------- the pose file
+
+TEST_F(TempDir, PoseFileWithStampsInTumOrder) {
+  const fs::path file = dir_ / "poses.txt";
+  write_file(file,
+             "# timestamp tx ty tz qx qy qz qw\n"
+             "10.0 1 2 3 0 0 0 1\n"
+             "\n"
+             "10.5 0 0 0 0.7071068 0 0 0.7071068\n");
+  const auto poses = pcd_sequence::read_pose_file(file);
+  ASSERT_EQ(poses.size(), 2u);
+  EXPECT_EQ(*poses[0].stamp, 10.0);
+  EXPECT_EQ(*poses[1].stamp, 10.5);
+  EXPECT_EQ(poses[1].line, 4);
+  EXPECT_TRUE(poses[0].world_from_camera.translation().isApprox(Eigen::Vector3d(1, 2, 3)));
+  // qx = qw = sqrt(1/2): +90 degrees about x, so camera y maps to world z. Reading the columns
+  // as (qw qx qy qz) would give a rotation about z instead.
+  const Eigen::Vector3d y_in_world = poses[1].world_from_camera.linear() * Eigen::Vector3d::UnitY();
+  EXPECT_TRUE(y_in_world.isApprox(Eigen::Vector3d::UnitZ(), 1e-6)) << y_in_world.transpose();
+}
+
+TEST_F(TempDir, PoseFileWithoutStamps) {
+  PLEXUS_REQUIRE_SHARED_DATA(dir, "slambook_rgbd");
+  const auto poses = pcd_sequence::read_pose_file(dir / "pose.txt");
+  ASSERT_EQ(poses.size(), 5u);
+  for (const auto& p : poses) EXPECT_FALSE(p.stamp.has_value());
+  EXPECT_TRUE(poses[0].world_from_camera.translation().isApprox(
+      Eigen::Vector3d(-0.228993, 0.00645704, 0.0287837)));
+  const Eigen::Quaterniond q(poses[0].world_from_camera.linear());
+  EXPECT_NEAR(q.w(), 0.993042, 1e-5);
+  EXPECT_NEAR(q.y(), -0.113131, 1e-5);
+}
+
+TEST_F(TempDir, PoseFileErrorsNameTheLine) {
+  const fs::path file = dir_ / "poses.txt";
+  auto error_for = [&](const std::string& text) {
+    write_file(file, text);
+    return error_of([&] { pcd_sequence::read_pose_file(file); });
+  };
+  const std::string ok = "1 0 0 0 0 0 0 1\n";
+  EXPECT_NE(error_for(ok + "# c\n2 0 0 0 0 0 1\n").find(file.string() + ":3: malformed pose line: 7 columns, but line 1 has 8"),
+            std::string::npos);
+  EXPECT_NE(error_for(ok + "2 0 0 zero 0 0 0 1\n").find(":2: malformed pose line: column 4 'zero'"),
+            std::string::npos);
+  EXPECT_NE(error_for(ok + "2 0 0\n").find(":2: malformed pose line: 3 columns"), std::string::npos);
+  EXPECT_NE(error_for(ok + "2 0 nan 0 0 0 0 1\n").find(":2: pose line holds a NaN"), std::string::npos);
+  EXPECT_NE(error_for(ok + "2 0 0 0 0 0 0 2\n").find(":2: quaternion (qx qy qz qw) = (0 0 0 2) has norm 2"),
+            std::string::npos);
+  write_file(file, "# only a comment\n\n");
+  EXPECT_TRUE(pcd_sequence::read_pose_file(file).empty());
+  const std::string missing = error_of([&] { pcd_sequence::read_pose_file(dir_ / "absent.txt"); });
+  EXPECT_NE(missing.find("absent.txt: no such file"), std::string::npos) << missing;
+}
+
+TEST_F(TempDir, PoseFileNormalisesSmallQuaternionDeviations) {
+  const fs::path file = dir_ / "poses.txt";
+  write_file(file, "0 0 0 0 0 0 1.0004\n");
+  const auto poses = pcd_sequence::read_pose_file(file);
+  ASSERT_EQ(poses.size(), 1u);
+  plexus::Pose pose;
+  pose.world_from_sensor = poses[0].world_from_camera;
+  EXPECT_NO_THROW(plexus::require_valid(pose, "test", 1e-12));
+}
+
+// ---------------------------------------------------------------- the file list
+
+TEST_F(TempDir, FileListIsLexicographicAndSkipsOthers) {
+  for (const char* name : {"b.pcd", "a.pcd", "c10.pcd", "c9.pcd", ".hidden.pcd"})
+    write_file(dir_ / name, "");
+  write_file(dir_ / "notes.txt", "");
+  fs::create_directory(dir_ / "folder.pcd");
+  std::vector<std::string> names;
+  for (const auto& f : pcd_sequence::list_pcd_files(dir_)) names.push_back(f.filename().string());
+  EXPECT_EQ(names, (std::vector<std::string>{"a.pcd", "b.pcd", "c10.pcd", "c9.pcd"}));
+  names.clear();
+  for (const auto& f : pcd_sequence::list_pcd_files(dir_ / "c*.pcd"))
+    names.push_back(f.filename().string());
+  EXPECT_EQ(names, (std::vector<std::string>{"c10.pcd", "c9.pcd"}));
+}
+
+// ---------------------------------------------------------------- the stage, through StageHarness
+
+TEST_F(TempDir, SourcePlaysFilesInNameOrderThenEnds) {
+  write_tagged("frame_b.pcd", 2);
+  write_tagged("frame_a.pcd", 1);
+  write_tagged("frame_c.pcd", 3);
+  write_file(dir_ / "notes.txt", "not a cloud");
+  StageHarness source("pcd_sequence", params());
+  for (float id : {1.0f, 2.0f, 3.0f}) {
+    source.run();
+    ASSERT_FALSE(source.ended());
+    const auto cloud = source.output<plexus::Cloud>("cloud");
+    EXPECT_EQ(cloud->points[0].x, id);
+    EXPECT_EQ(cloud->frame_id, "camera");
+    EXPECT_FALSE(source.has_output("pose"));
+    EXPECT_FALSE(source.has_output("labels"));
+  }
+  source.run();
+  EXPECT_TRUE(source.ended());
+  EXPECT_FALSE(source.has_output("cloud"));
+  source.run();
+  EXPECT_TRUE(source.ended());
+}
+
+TEST_F(TempDir, SourceLoopsAroundWithGrowingStamps) {
+  write_tagged("0.pcd", 10);
+  write_tagged("1.pcd", 11);
+  StageHarness source("pcd_sequence", params("loop: true"));
+  const std::vector<float> ids{10, 11, 10, 11, 10};
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    source.run();
+    ASSERT_FALSE(source.ended()) << i;
+    const auto cloud = source.output<plexus::Cloud>("cloud");
+    EXPECT_EQ(cloud->points[0].x, ids[i]) << i;
+    EXPECT_DOUBLE_EQ(cloud->stamp, static_cast<double>(i) / 30.0) << i;
+  }
+  EXPECT_EQ(source.results().counters().at("frames"), 5);
+}
+
+TEST_F(TempDir, SourceStampsFollowRate) {
+  write_tagged("0.pcd", 0);
+  write_tagged("1.pcd", 1);
+  StageHarness source("pcd_sequence", params("rate_hz: 200"));
+  source.run();
+  EXPECT_DOUBLE_EQ(source.output<plexus::Cloud>("cloud")->stamp, 0.0);
+  source.run();
+  EXPECT_DOUBLE_EQ(source.output<plexus::Cloud>("cloud")->stamp, 1.0 / 200.0);
+}
+
+TEST_F(TempDir, SourcePosesWithStamps) {
+  write_tagged("a.pcd", 0);
+  write_tagged("b.pcd", 1);
+  write_tagged("c.pcd", 2);
+  write_file(dir_ / "poses.txt",
+             "# stamp tx ty tz qx qy qz qw\n"
+             "10.0 1 2 3 0 0 0 1\n"
+             "10.5 0 0 0 0.7071068 0 0 0.7071068\n"
+             "11.0 0 0 0 0 0 0 1\n"
+             "11.5 0 0 0 0 0 0 1\n");  // more poses than files: the first three are used
+  StageHarness source("pcd_sequence",
+                      params("poses: '" + (dir_ / "poses.txt").string() + "', loop: true"));
+  const std::vector<double> stamps{10.0, 10.5, 11.0, 11.5, 12.0};
+  for (std::size_t i = 0; i < stamps.size(); ++i) {
+    source.run();
+    const auto pose = source.output<plexus::Pose>("pose");
+    const auto cloud = source.output<plexus::Cloud>("cloud");
+    EXPECT_DOUBLE_EQ(pose->stamp, stamps[i]) << i;
+    EXPECT_DOUBLE_EQ(cloud->stamp, stamps[i]) << i;
+    EXPECT_EQ(pose->frame_id, plexus::kWorldFrame);
+    EXPECT_EQ(pose->sensor_frame_id, "camera");
+    EXPECT_NO_THROW(plexus::require_valid(*pose, "test"));
+    if (i == 0) {
+      EXPECT_TRUE(pose->world_from_sensor.translation().isApprox(Eigen::Vector3d(1, 2, 3)));
+    }
+    if (i == 1) {
+      const Eigen::Vector3d y = pose->world_from_sensor.linear() * Eigen::Vector3d::UnitY();
+      EXPECT_TRUE(y.isApprox(Eigen::Vector3d::UnitZ(), 1e-6)) << y.transpose();
+    }
+  }
+}
+
+TEST_F(TempDir, SourcePosesWithoutStamps) {
+  write_tagged("a.pcd", 0);
+  write_tagged("b.pcd", 1);
+  write_file(dir_ / "poses.txt", "1 0 0 0 0 0 1\n0 1 0 0 0 0 1\n");
+  StageHarness source("pcd_sequence", params("poses: '" + (dir_ / "poses.txt").string() + "'"));
+  source.run();
+  EXPECT_DOUBLE_EQ(source.output<plexus::Pose>("pose")->stamp, 0.0);
+  EXPECT_TRUE(source.output<plexus::Pose>("pose")->world_from_sensor.translation().isApprox(
+      Eigen::Vector3d(1, 0, 0)));
+  source.run();
+  EXPECT_DOUBLE_EQ(source.output<plexus::Pose>("pose")->stamp, 1.0 / 30.0);
+  EXPECT_TRUE(source.output<plexus::Pose>("pose")->world_from_sensor.translation().isApprox(
+      Eigen::Vector3d(0, 1, 0)));
+}
+
+TEST_F(TempDir, SourceRefusesTooFewPoses) {
+  write_tagged("a.pcd", 0);
+  write_tagged("b.pcd", 1);
+  write_tagged("c.pcd", 2);
+  write_file(dir_ / "poses.txt", "0 0 0 0 0 0 1\n0 0 0 0 0 0 1\n");
+  try {
+    StageHarness source("pcd_sequence", params("poses: '" + (dir_ / "poses.txt").string() + "'"));
+    ADD_FAILURE() << "configured with too few poses";
+  } catch (const plexus::ParamError& e) {
+    EXPECT_EQ(e.param(), "poses");
+    EXPECT_NE(std::string(e.what()).find("has 2 poses but path matches 3 PCD files"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(TempDir, SourceReportsBadPoseFileOnPosesParam) {
+  write_tagged("a.pcd", 0);
+  write_file(dir_ / "poses.txt", "0 0 0 0 0 0 3\n");
+  try {
+    StageHarness source("pcd_sequence", params("poses: '" + (dir_ / "poses.txt").string() + "'"));
+    ADD_FAILURE() << "configured with a non-unit quaternion";
+  } catch (const plexus::ParamError& e) {
+    EXPECT_EQ(e.param(), "poses");
+    EXPECT_NE(std::string(e.what()).find("poses.txt:1: quaternion"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(TempDir, SourceRefusesEmptyGlob) {
+  write_tagged("a.pcd", 0);
+  const fs::path pattern = dir_ / "learn*.pcd";
+  try {
+    StageHarness source("pcd_sequence", "{path: '" + pattern.string() + "'}");
+    ADD_FAILURE() << "configured with a glob matching nothing";
+  } catch (const plexus::ParamError& e) {
+    EXPECT_EQ(e.param(), "path");
+    EXPECT_EQ(std::string(e.what()), "no PCD files match '" + pattern.string() + "'");
+  }
+  try {
+    StageHarness source("pcd_sequence", "{path: '" + (dir_ / "absent" / "*.pcd").string() + "'}");
+    ADD_FAILURE() << "configured with a missing folder";
+  } catch (const plexus::ParamError& e) {
+    EXPECT_EQ(e.param(), "path");
+    EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(TempDir, SourceNamesABrokenFileAndMovesOn) {
+  write_tagged("a.pcd", 0);
+  write_file(dir_ / "b.pcd", "VERSION 0.7\nFIELDS x y z\n");
+  write_tagged("c.pcd", 2);
+  StageHarness source("pcd_sequence", params());
+  source.run();
+  const std::string message = error_of([&] { source.run(); });
+  EXPECT_NE(message.find((dir_ / "b.pcd").string() + ": truncated header"),
+            std::string::npos)
+      << message;
+  source.run();
+  EXPECT_EQ(source.output<plexus::Cloud>("cloud")->points[0].x, 2.0f);
+}
+
+TEST(PcdSequenceSource, MosdHasLabelsAlignedWithTheCloud) {
+  PLEXUS_REQUIRE_SHARED_DATA(dir, "mosd_learn");
+  StageHarness source("pcd_sequence", "{path: '" + (dir / "learn0.pcd").string() + "'}");
+  source.run();
+  const auto cloud = source.output<plexus::Cloud>("cloud");
+  const auto labels = source.output<plexus::Labels>("labels");
+  EXPECT_EQ(cloud->points.width, 640u);
+  EXPECT_EQ(cloud->points.height, 480u);
+  EXPECT_TRUE(cloud->organized());
+  EXPECT_EQ(labels->values.size(), cloud->size());
+  EXPECT_EQ(labels->frame_id, "camera");
+  EXPECT_EQ(labels->stamp, cloud->stamp);
+  source.run();
+  EXPECT_TRUE(source.ended());
+}
+
+TEST(PcdSequenceSource, LolaFolderHasNoLabelsAndKeepsNan) {
+  PLEXUS_REQUIRE_SHARED_DATA(dir, "lola_recording");
+  StageHarness source("pcd_sequence", "{path: '" + dir.string() + "'}");
+  for (int i = 0; i < 4; ++i) {
+    source.run();
+    ASSERT_FALSE(source.ended()) << i;
+    EXPECT_FALSE(source.has_output("labels"));
+    const auto cloud = source.output<plexus::Cloud>("cloud");
+    EXPECT_EQ(cloud->points.width, 640u);
+    EXPECT_EQ(cloud->points.height, 480u);
+    EXPECT_FALSE(cloud->points.is_dense);
+    EXPECT_TRUE(std::isnan(cloud->points[0].x)) << "the top-left pixel has no return";
+  }
+  source.run();
+  EXPECT_TRUE(source.ended());
+}
+
+TEST(PcdSequenceSource, GlobSelectsMosdFilesInLexicographicOrder) {
+  PLEXUS_REQUIRE_SHARED_DATA(dir, "mosd_learn");
+  const auto files = pcd_sequence::list_pcd_files(dir / "learn1*.pcd");
+  ASSERT_GE(files.size(), 1u);
+  for (std::size_t i = 1; i < files.size(); ++i)
+    EXPECT_LT(files[i - 1].filename().string(), files[i].filename().string());
+  EXPECT_EQ(files[0].filename(), "learn10.pcd");
+}
+
+}  // namespace
