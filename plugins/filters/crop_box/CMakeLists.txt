@@ -1,0 +1,5 @@
+plexus_add_plugin(NAME crop_box SOURCES crop_box.cpp crop_box_stage.cpp)
+if(PLEXUS_BUILD_TESTS)
+  plexus_add_test(NAME crop_box_test SOURCES crop_box_test.cpp LIBRARIES plexus_crop_box_objects)
+  plexus_add_test(NAME crop_box_stage_test SOURCES crop_box_stage_test.cpp)
+endif()

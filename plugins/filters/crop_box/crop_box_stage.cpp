@@ -1,0 +1,89 @@
+// crop_box_stage.cpp — the crop_box stage type and the plugin's manifest.
+#include "crop_box.hpp"
+#include "plexus/plexus.hpp"
+#include "plexus/types/cloud.hpp"
+#include "plexus/types/index_map.hpp"
+#include "plexus/types/labels.hpp"
+
+namespace {
+
+class CropBoxStage final : public plexus::Stage {
+ public:
+  static plexus::StageContract contract() {
+    using plexus::ParamSpec;
+    return plexus::ContractBuilder("crop_box", plexus::StageKind::filter)
+        .doc("Keeps the finite points inside an axis-aligned box (or, with negative: true, "
+             "those outside it). The box is in the frame of the incoming cloud, whatever that "
+             "is; its faces count as inside. The output is unorganized, in input order, with "
+             "the input's frame and stamp.")
+        .input<plexus::Cloud>("cloud", "points to crop, any frame")
+        .optional_input<plexus::Labels>("labels", "per-point labels aligned with the cloud")
+        .output<plexus::Cloud>("cloud", "the kept points")
+        .output<plexus::Labels>("labels", "the kept points' labels (only when labels came in)")
+        .output<plexus::IndexMap>("kept",
+                                  "for every input point, its index in the output cloud, or "
+                                  "-1 when it was removed or not finite")
+        .param(ParamSpec::numbers("min").required().size(3).unit("m").doc(
+            "lowest corner of the box, x y z in the cloud's frame"))
+        .param(ParamSpec::numbers("max").required().size(3).unit("m").doc(
+            "highest corner of the box, x y z in the cloud's frame; above min on every axis"))
+        .param(ParamSpec::boolean("negative", false)
+                   .doc("false: keep the points inside the box; true: remove them"))
+        .build();
+  }
+
+  void configure(const plexus::Params& params) override {
+    const auto& lo = params.numbers("min");
+    const auto& hi = params.numbers("max");
+    box_.min = Eigen::Vector3d(lo[0], lo[1], lo[2]);
+    box_.max = Eigen::Vector3d(hi[0], hi[1], hi[2]);
+    box_.negative = params.boolean("negative");
+    try {
+      plexus::filters::require_valid(box_);
+    } catch (const plexus::Error& e) {
+      throw plexus::ParamError("max", e.what());
+    }
+  }
+
+  void process(plexus::StageContext& ctx) override {
+    const auto cloud = ctx.input<plexus::Cloud>("cloud");
+    const auto labels = ctx.input<plexus::Labels>("labels");
+    auto cropped =
+        plexus::filters::crop_box(cloud->points, box_, labels ? &labels->values : nullptr);
+
+    plexus::Cloud out;
+    out.points = std::move(cropped.points);
+    out.frame_id = cloud->frame_id;
+    out.stamp = cloud->stamp;
+    ctx.results().record("kept", static_cast<double>(out.size()));
+
+    plexus::IndexMap kept;
+    kept.target = std::move(cropped.kept);
+    kept.target_size = out.size();
+
+    if (labels) {
+      plexus::Labels out_labels;
+      out_labels.values = std::move(cropped.labels);
+      out_labels.frame_id = out.frame_id;
+      out_labels.stamp = out.stamp;
+      ctx.output("labels", std::move(out_labels));
+    }
+    ctx.output("kept", std::move(kept));
+    ctx.output("cloud", std::move(out));
+  }
+
+ private:
+  plexus::filters::CropBox box_;
+};
+
+}  // namespace
+
+namespace plexus_crop_box {
+plexus::PluginManifest manifest() {
+  plexus::PluginManifest m("crop_box", "0.1.0");
+  m.stage<CropBoxStage>();
+  return m;
+}
+}  // namespace plexus_crop_box
+
+PLEXUS_PLUGIN(plexus_crop_box::manifest)
