@@ -1,1 +1,9 @@
+# End-to-end tests: they run the real `plexus` executable on real pipeline files.
+plexus_add_test(NAME cli_test SOURCES cli_test.cpp process.cpp
+  LIBRARIES nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_test PRIVATE
+  PLEXUS_EXE="$<TARGET_FILE:plexus_cli>")
 
+add_test(NAME out_of_tree_plugin
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_plugin.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(out_of_tree_plugin PROPERTIES TIMEOUT 600 RUN_SERIAL ON)

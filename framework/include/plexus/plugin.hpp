@@ -71,8 +71,8 @@ using ManifestFn = const PluginManifest&();
 
 #define PLEXUS_PLUGIN(MANIFEST_FUNCTION)                                          \
   namespace plexus_plugin_export {                                                \
-  inline int exported_abi_version() { return PLEXUS_ABI_VERSION; }                \
-  inline const ::plexus::PluginManifest& exported_manifest() {                    \
+  int exported_abi_version() { return PLEXUS_ABI_VERSION; }                \
+  const ::plexus::PluginManifest& exported_manifest() {                    \
     static const ::plexus::PluginManifest m = MANIFEST_FUNCTION();                \
     return m;                                                                     \
   }                                                                               \

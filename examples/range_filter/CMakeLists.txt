@@ -1,0 +1,15 @@
+# An example plexus plugin built outside the plexus source tree, against the installed package:
+#
+#   cmake -S examples/range_filter -B /tmp/range_filter -DCMAKE_PREFIX_PATH=<plexus prefix>
+#   cmake --build /tmp/range_filter
+#   plexus --plugin-path /tmp/range_filter/plugins run examples/range_filter/range_demo.yaml
+cmake_minimum_required(VERSION 3.20)
+project(range_filter LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(plexus 0.1 REQUIRED)
+plexus_add_plugin(NAME range_filter SOURCES range_filter.cpp)

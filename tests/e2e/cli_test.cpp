@@ -1,0 +1,306 @@
+// End-to-end tests of the `plexus` command: exit codes, outputs, files, Ctrl-C, and the
+// repository's own pipelines and generated docs.
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "process.hpp"
+
+namespace plexus::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kExe = PLEXUS_EXE;
+const fs::path kSource = PLEXUS_TEST_SOURCE_DIR;
+const fs::path kBinary = PLEXUS_TEST_BINARY_DIR;
+const std::string kTestPlugins = (kBinary / "tests" / "plugins").string();
+const std::string kBadPlugins = (kBinary / "tests" / "bad_plugins").string();
+const fs::path kFourBranches = kSource / "tests" / "e2e" / "pipelines" / "four_branches.yaml";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+ProcessResult plexus(std::vector<std::string> args, const std::vector<std::string>& env = {}) {
+  args.insert(args.begin(), kExe);
+  return run_process(args, env);
+}
+
+// plexus with only the test plugins.
+ProcessResult plexus_t(std::vector<std::string> args) {
+  args.insert(args.begin(), {"--plugin-path", kTestPlugins});
+  return plexus(args, {"PLEXUS_PLUGIN_PATH"});
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("plexus_cli_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  fs::path dir_;
+};
+
+TEST_F(CliTest, UsageErrorsExitWithTwo) {
+  auto none = plexus({});
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("usage: plexus"), std::string::npos);
+  auto unknown = plexus({"rnu"});
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("unknown command 'rnu' (did you mean 'run'?)"), std::string::npos);
+  auto missing = plexus({"run"});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("missing PIPELINE"), std::string::npos) << missing.err;
+  auto bad_frames = plexus({"run", kFourBranches.string(), "--frames", "ten"});
+  EXPECT_EQ(bad_frames.exit_code, 2);
+  EXPECT_NE(bad_frames.err.find("--frames must be an integer >= 1, not 'ten'"), std::string::npos);
+  auto bad_option = plexus({"validate", kFourBranches.string(), "--fast"});
+  EXPECT_EQ(bad_option.exit_code, 2);
+  EXPECT_NE(bad_option.err.find("unknown option '--fast'"), std::string::npos);
+  for (const char* cmd : {"run", "validate", "plugins", "describe", "graph"}) {
+    auto help = plexus({cmd, "--help"});
+    EXPECT_EQ(help.exit_code, 0) << cmd;
+    EXPECT_NE(help.out.find(std::string("usage: plexus ") + cmd), std::string::npos) << cmd;
+  }
+}
+
+TEST_F(CliTest, ValidateReportsEveryErrorLocatedOnStderr) {
+  const auto file = write("bad.yaml",
+                          "pipeline: bad\n"
+                          "stages:\n"
+                          "  src: { use: counter_source, params: { cuont: 3 } }\n"
+                          "  acc: { use: accumulate, inputs: { value: src.valeu } }\n"
+                          "  sink: { use: text_sink, inputs: { value: acc.value }, params: { delay_ms: 1.5 } }\n");
+  auto r = plexus_t({"validate", file.string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  const std::string f = file.string();
+  EXPECT_NE(r.err.find(f + ":3:41: error: stage 'src' (counter_source): unknown parameter 'cuont' "
+                           "(did you mean 'count'?)"),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(f + ":4:44: error: stage 'acc' (accumulate): input 'value': stage 'src' "
+                           "(counter_source) has no output 'valeu' (did you mean 'value'?)"),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(f + ":5:77: error: stage 'sink' (text_sink): parameter 'delay_ms' must be "
+                           "an integer (ms), not '1.5'"),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("3 errors in " + f), std::string::npos) << r.err;
+
+  auto ok = plexus_t({"validate", kFourBranches.string()});
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("valid, 11 stages"), std::string::npos);
+}
+
+TEST_F(CliTest, SetValuesAreCheckedAndLocatedInTheArgument) {
+  auto r = plexus_t({"validate", kFourBranches.string(), "--set", "a.gain=high", "--set",
+                     "e.gain=1"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--set 'a.gain=high':1:8: error: stage 'a' (accumulate): parameter 'gain' "
+                       "must be an integer, not 'high'"),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--set 'e.gain=1':1:1: error: the pipeline has no stage 'e'"),
+            std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, RunPrintsTheTableAndWritesStatsAndTheResolvedPipeline) {
+  const fs::path out = dir_ / "out";
+  const fs::path stats = dir_ / "stats.json";
+  auto r = plexus_t({"run", kFourBranches.string(), "--out", out.string(), "--stats",
+                     stats.string(), "--set", "source.count=12"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("12 frames"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("stage       type             calls    median       p95    max ms"),
+            std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("sink_total.lines = 12"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("output: " + out.string()), std::string::npos) << r.out;
+
+  const auto j = nlohmann::json::parse(slurp(stats));
+  EXPECT_EQ(j["frames"], 12);
+  for (const char* k : {"median", "p95", "max"}) EXPECT_TRUE(j["frame_ms"][k].is_number()) << k;
+  ASSERT_TRUE(j["stages"].contains("total"));
+  EXPECT_EQ(j["stages"]["total"]["type"], "add");
+  EXPECT_EQ(j["stages"]["total"]["calls"], 12);
+  EXPECT_TRUE(j["stages"]["total"]["ms"]["p95"].is_number());
+  EXPECT_EQ(j["stages"]["sink_total"]["results"]["lines"], 12);
+  EXPECT_EQ(j["stages"]["sink_total"]["results"]["value"]["n"], 12);
+  EXPECT_EQ(j["stages"]["sink_total"]["results"]["finished"], "yes");
+
+  const std::string resolved = slurp(out / "pipeline.resolved.yaml");
+  EXPECT_NE(resolved.find("      count: 12\n"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("path: \"" + (out / "total.txt").string() + "\""), std::string::npos);
+  const auto versions = nlohmann::json::parse(slurp(out / "versions.json"));
+  EXPECT_FALSE(versions["plexus"]["version"].get<std::string>().empty());
+  EXPECT_EQ(versions["plugins"][0]["name"], "test_stages");
+  EXPECT_EQ(versions["plugins"][0]["version"], "1.2.3");
+  EXPECT_EQ(versions["stages"]["a"]["plugin"], "test_stages");
+  // The resolved pipeline runs again as it is.
+  auto again = plexus_t({"run", (out / "pipeline.resolved.yaml").string(), "--out",
+                         (dir_ / "again").string(), "--quiet"});
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(slurp(out / "total.txt"), slurp(out / "total.txt"));
+  EXPECT_TRUE(again.out.empty());
+}
+
+TEST_F(CliTest, SinkOutputIsByteIdenticalAtOneTwoAndEightThreads) {
+  std::vector<std::string> outputs;
+  for (const char* threads : {"1", "2", "8"}) {
+    const fs::path out = dir_ / (std::string("t") + threads);
+    auto r = plexus_t({"run", kFourBranches.string(), "--threads", threads, "--out", out.string(),
+                       "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    outputs.push_back(slurp(out / "a.txt") + "|" + slurp(out / "d.txt") + "|" +
+                      slurp(out / "total.txt"));
+    EXPECT_NE(slurp(out / "pipeline.resolved.yaml").find(std::string("threads: ") + threads),
+              std::string::npos);
+  }
+  EXPECT_GT(outputs[0].size(), 100u);
+  EXPECT_EQ(outputs[0], outputs[1]);
+  EXPECT_EQ(outputs[0], outputs[2]);
+}
+
+TEST_F(CliTest, CtrlCStopsAfterTheCurrentFrameAndStillWritesEverything) {
+  const fs::path out = dir_ / "out";
+  const fs::path stats = dir_ / "stats.json";
+  const auto file = write("slow.yaml",
+                          "pipeline: slow\n"
+                          "stages:\n"
+                          "  src: { use: counter_source, params: { count: 100000, delay_ms: 10 } }\n"
+                          "  sink: { use: text_sink, inputs: { value: src.value } }\n");
+  Process p = start_process({kExe, "--plugin-path", kTestPlugins, "run", file.string(), "--out",
+                             out.string(), "--stats", stats.string()},
+                            {"PLEXUS_PLUGIN_PATH"});
+  // Wait until frames flow, then interrupt.
+  for (int i = 0; i < 500 && !fs::exists(out / "versions.json"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ::kill(p.pid, SIGINT);
+  auto r = wait_process(p);
+  EXPECT_EQ(r.signal, 0);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("stopped by Ctrl-C after"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(slurp(stats));
+  const int frames = j["frames"];
+  EXPECT_GT(frames, 0);
+  EXPECT_LT(frames, 100000);
+  EXPECT_EQ(j["interrupted"], true);
+  const std::string lines = slurp(out / "values.txt");
+  EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), frames);  // every frame, whole
+  EXPECT_EQ(j["stages"]["sink"]["results"]["finished"], "yes");
+}
+
+TEST_F(CliTest, ARunTimeErrorExitsWithOneNamingPipelineStageTypeAndFrame) {
+  const auto file = write("fail.yaml",
+                          "pipeline: failing\n"
+                          "stages:\n"
+                          "  src: { use: counter_source }\n"
+                          "  f: { use: fail_on, params: { frames: [2] }, inputs: { value: src.value } }\n");
+  auto r = plexus_t({"run", file.string(), "--out", (dir_ / "o").string(), "--quiet"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("pipeline 'failing', stage 'f' (fail_on), frame 2: planned failure"),
+            std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, AMissingTypeNamesTheLibrariesThatFailedToLoad) {
+  auto r = plexus({"--plugin-path", kBadPlugins, "validate", kFourBranches.string()},
+                  {"PLEXUS_PLUGIN_PATH"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("unknown stage type 'counter_source'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("libplexus_bad_abi.so: built against plexus ABI version 999"),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("undefined symbol: plexus_test_function_nobody_defines"),
+            std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, PluginsListsLibrariesAndWarnsAboutFailures) {
+  auto r = plexus({"--plugin-path", kTestPlugins, "--plugin-path", kBadPlugins, "plugins",
+                   "--json"},
+                  {"PLEXUS_PLUGIN_PATH"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  // The search path: the two folders given, then the one beside the executable.
+  ASSERT_EQ(j["search_path"].size(), 3u);
+  EXPECT_EQ(j["search_path"][0], kTestPlugins);
+  const nlohmann::json* test_stages = nullptr;
+  for (const auto& p : j["plugins"])
+    if (p["name"] == "test_stages") test_stages = &p;
+  ASSERT_NE(test_stages, nullptr) << r.out;
+  EXPECT_EQ((*test_stages)["version"], "1.2.3");
+  EXPECT_EQ((*test_stages)["port_types"][0], "TestValue");
+  EXPECT_EQ((*test_stages)["stages"].size(), 6u);
+  EXPECT_EQ(j["failures"].size(), 4u);
+  EXPECT_NE(r.err.find("warning: "), std::string::npos);
+  EXPECT_NE(r.err.find("refused: stage type 'accumulate' is already provided by"),
+            std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, DescribeInThreeFormats) {
+  auto text = plexus_t({"describe", "counter_source"});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("counter_source (source)"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("delay_ms : int = 0 ms  range [0, 10000]"), std::string::npos)
+      << text.out;
+  auto json = plexus_t({"describe", "fail_on", "--json"});
+  const auto j = nlohmann::json::parse(json.out);
+  EXPECT_EQ(j["kind"], "filter");
+  EXPECT_EQ(j["inputs"][0]["type"], "TestValue");
+  EXPECT_EQ(j["params"][1]["role"], "input");
+  auto md = plexus_t({"describe", "text_sink", "--markdown"});
+  EXPECT_NE(md.out.find("## `text_sink` (sink)"), std::string::npos);
+  EXPECT_NE(md.out.find("| `path` | path (output) | `values.txt` |"), std::string::npos) << md.out;
+  auto missing = plexus_t({"describe", "acumulate"});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("(did you mean 'accumulate'?)"), std::string::npos);
+}
+
+TEST_F(CliTest, GraphPrintsDotWithTypedPortLabels) {
+  auto r = plexus_t({"graph", kFourBranches.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("digraph \"four_branches\" {", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("\"a\" [label=\"a\naccumulate (filter)\"];"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"source\" -> \"a\" [label=\"value → value\nTestValue\"];"),
+            std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"b\" -> \"ab\" [label=\"value → b\nTestValue\", style=dashed];"),
+            std::string::npos) << r.out;
+}
+
+// The repository's pipelines validate with the real plugins.
+TEST_F(CliTest, EveryPipelineInTheRepositoryValidates) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(kSource / "pipelines")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++count;
+    auto r = plexus({"validate", entry.path().string()});
+    EXPECT_EQ(r.exit_code, 0) << entry.path() << "\n" << r.err;
+  }
+  EXPECT_GT(count, 0);
+}
+
+// docs/stages.md is generated from the contracts; it must match what they say now.
+TEST_F(CliTest, StageReferenceIsUpToDate) {
+  auto r = plexus({"describe", "--all", "--markdown"}, {"PLEXUS_PLUGIN_PATH"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("## `voxel_grid` (filter)"), std::string::npos);
+  EXPECT_EQ(r.out, slurp(kSource / "docs" / "stages.md"))
+      << "docs/stages.md is stale: regenerate it with\n"
+         "  build/bin/plexus describe --all --markdown > docs/stages.md";
+}
+
+}  // namespace
+}  // namespace plexus::test
