@@ -269,6 +269,7 @@ RunReport Executor::run(const RunOptions& options) {
     }
 
     // Phase 2: every other stage once its inputs are ready; downstream of a failure skips.
+    const auto processing_start = Clock::now();
     for (std::size_t i = 0; i < n; ++i) pending[i] = m.upstream_count[i];
     std::vector<bool> blocked(n, false);
     for (auto i : m.sources)
@@ -341,6 +342,7 @@ RunReport Executor::run(const RunOptions& options) {
     if (failed && m.pipeline.config.on_error == OnError::stop) break;
     if (failed) ++report.skipped_frames;
     ++report.frames;
+    report.processing_ms.push_back(ms_since(processing_start));
     report.frame_ms.push_back(ms_since(tick_start));
     if (options.on_frame) options.on_frame(report.frames);
   }

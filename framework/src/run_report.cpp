@@ -60,6 +60,7 @@ std::string stats_json(const RunReport& report) {
   j["interrupted"] = report.interrupted;
   if (!report.failure.empty()) j["failure"] = report.failure;
   j["frame_ms"] = timing(report.frame_ms);
+  j["processing_ms"] = timing(report.processing_ms);
   j["stages"] = nlohmann::json::object();
   for (const auto& s : report.stages) {
     nlohmann::json st;
@@ -83,7 +84,9 @@ void print_run_summary(std::ostream& out, const RunReport& report) {
   if (report.skipped_frames) out << " (" << report.skipped_frames << " skipped after errors)";
   if (report.interrupted) out << ", stopped by Ctrl-C";
   out << "; per frame: median " << fixed(percentile(report.frame_ms, 50), 2) << " ms, p95 "
-      << fixed(percentile(report.frame_ms, 95), 2) << " ms\n\n";
+      << fixed(percentile(report.frame_ms, 95), 2) << " ms; without the sources: median "
+      << fixed(percentile(report.processing_ms, 50), 2) << " ms, p95 "
+      << fixed(percentile(report.processing_ms, 95), 2) << " ms\n\n";
   out << pad("stage", id_width) << "  " << pad("type", type_width) << "  " << pad("calls", 6, true)
       << "  " << pad("median", 8, true) << "  " << pad("p95", 8, true) << "  "
       << pad("max ms", 8, true) << "\n";

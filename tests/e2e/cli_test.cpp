@@ -133,7 +133,10 @@ TEST_F(CliTest, RunPrintsTheTableAndWritesStatsAndTheResolvedPipeline) {
 
   const auto j = nlohmann::json::parse(slurp(stats));
   EXPECT_EQ(j["frames"], 12);
-  for (const char* k : {"median", "p95", "max"}) EXPECT_TRUE(j["frame_ms"][k].is_number()) << k;
+  for (const char* k : {"median", "p95", "max"}) {
+    EXPECT_TRUE(j["frame_ms"][k].is_number()) << k;
+    EXPECT_TRUE(j["processing_ms"][k].is_number()) << k;
+  }
   ASSERT_TRUE(j["stages"].contains("total"));
   EXPECT_EQ(j["stages"]["total"]["type"], "add");
   EXPECT_EQ(j["stages"]["total"]["calls"], 12);

@@ -64,6 +64,8 @@ TEST(Executor, ValuesFlowThroughTheGraphInTopologicalOrder) {
   EXPECT_EQ(stage(report, "src").ms.size(), 31u);  // 30 frames + the call that ended the stream
   EXPECT_EQ(stage(report, "total").ms.size(), 30u);
   EXPECT_EQ(report.frame_ms.size(), 30u);
+  ASSERT_EQ(report.processing_ms.size(), 30u);
+  for (std::size_t i = 0; i < 30; ++i) EXPECT_LE(report.processing_ms[i], report.frame_ms[i]);
 }
 
 TEST(Executor, OutputIsIdenticalAtOneTwoAndEightThreads) {

@@ -41,6 +41,7 @@ struct RunReport {
   std::int64_t frames = 0;        // ticks completed (including skipped frames)
   std::int64_t skipped_frames = 0;
   std::vector<double> frame_ms;   // wall time of each completed tick
+  std::vector<double> processing_ms;  // the same without the sources (reading, decoding)
   std::vector<StageReport> stages;
   bool interrupted = false;       // stopped by stop_requested (Ctrl-C)
   bool end_of_stream = false;     // a source ended its stream

@@ -4,10 +4,11 @@
 //   std::ofstream("stats.json") << plexus::stats_json(report);
 //
 // The JSON has the shape `plexus run --stats` promises:
-//   {"frames": N, "frame_ms": {"median": …, "p95": …, "max": …},
+//   {"frames": N, "frame_ms": {"median": …, "p95": …, "max": …}, "processing_ms": {…},
 //    "stages": {"ID": {"type": …, "calls": …, "ms": {"median": …, "p95": …, "max": …},
 //                      "results": {…}}}}
-// where results hold each stage's counters (numbers), per-frame series
+// where processing_ms is the frame time without the sources (reading, decoding, rendering),
+// and results hold each stage's counters (numbers), per-frame series
 // ({"n", "sum", "mean", "median", "min", "max", "last"}) and summaries (number or string).
 #pragma once
 
