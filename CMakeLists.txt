@@ -58,6 +58,9 @@ add_subdirectory(plugins)
 if(PLEXUS_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+if(PLEXUS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 
 include(cmake/PlexusInstall.cmake)
 

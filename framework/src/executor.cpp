@@ -218,6 +218,21 @@ Executor::Executor(const ValidatedPipeline& pipeline, const PluginRegistry& regi
 
 Executor::~Executor() = default;
 
+std::shared_ptr<const void> Executor::raw_output(const std::string& stage, const std::string& port,
+                                                 const char* type) const {
+  const auto index = impl_->pipeline.index_of(stage);
+  if (!index) throw std::invalid_argument("the pipeline has no (enabled) stage '" + stage + "'");
+  const auto& outputs = impl_->pipeline.stages[*index].type->contract.outputs;
+  for (std::size_t p = 0; p < outputs.size(); ++p) {
+    if (outputs[p].name != port) continue;
+    if (outputs[p].type != type)
+      throw std::logic_error("output '" + stage + "." + port + "' is " + outputs[p].type +
+                             ", not " + type);
+    return impl_->contexts[*index]->produced(p);
+  }
+  throw std::invalid_argument("stage '" + stage + "' has no output '" + port + "'");
+}
+
 RunReport Executor::run(const RunOptions& options) {
   Impl& m = *impl_;
   const std::size_t n = m.pipeline.stages.size();

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
+#include "test_value.hpp"
 
 namespace plexus {
 namespace {
@@ -197,6 +198,22 @@ TEST(Executor, StopsAfterTheCurrentFrameWhenAsked) {
   EXPECT_EQ(stage(report, "sink_total").results.summaries().count("finished"), 1u);
   const std::string total = read_file(dir.path() / "total.txt");
   EXPECT_EQ(std::count(total.begin(), total.end(), '\n'), 4);
+}
+
+TEST(Executor, ObserversSeeEachTicksOutputs) {
+  TempDir dir;
+  const auto p = build(kFourBranches, dir.path());
+  Executor e(p, test_registry());
+  std::vector<std::int64_t> totals;
+  RunOptions options;
+  options.max_frames = 3;
+  options.on_frame = [&](std::int64_t) {
+    totals.push_back(e.output<test::TestValue>("total", "sum")->value);
+  };
+  e.run(options);
+  EXPECT_EQ(totals, (std::vector<std::int64_t>{11, 33, 66}));
+  EXPECT_THROW(e.output<test::TestValue>("nobody", "sum"), std::invalid_argument);
+  EXPECT_THROW(e.output<test::TestValue>("total", "nothing"), std::invalid_argument);
 }
 
 TEST(Executor, MaxFramesLimitsTheRun) {

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "plexus/pipeline.hpp"
+#include "plexus/port_type.hpp"
 #include "plexus/results.hpp"
 
 namespace plexus {
@@ -68,6 +69,16 @@ class Executor {
   Executor& operator=(const Executor&) = delete;
 
   RunReport run(const RunOptions& options);
+
+  // What `stage.port` produced on the current tick, for observers (tests, viewers): valid
+  // inside RunOptions::on_frame, null when the stage produced nothing on that port. Throws
+  // std::invalid_argument for an unknown stage or port and std::logic_error for another type.
+  template <class T>
+  std::shared_ptr<const T> output(const std::string& stage, const std::string& port) const {
+    return std::static_pointer_cast<const T>(raw_output(stage, port, PortTypeName<T>::value));
+  }
+  std::shared_ptr<const void> raw_output(const std::string& stage, const std::string& port,
+                                         const char* type) const;
 
  private:
   struct Impl;
