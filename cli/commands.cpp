@@ -141,10 +141,11 @@ const char* kRunHelp =
     "Runs PIPELINE frame by frame until its sources end (or N frames), then prints a table per\n"
     "stage (calls, median, p95, max ms) and the stages' published results.\n"
     "\n"
-    "  --frames N       stop after N frames\n"
+    "  --frames N       stop after N frames (default: the pipeline's `frames:`, else when\n"
+    "                   the sources end)\n"
     "  --set S.P=V      override parameter P of stage S (V is YAML: 0.02, [0, 0, 1], true);\n"
     "                   checked like the file; paths resolve against the current directory.\n"
-    "                   Also S.enabled=false, threads=N, on_error=stop|skip_frame\n"
+    "                   Also S.enabled=false, threads=N, frames=N, on_error=stop|skip_frame\n"
     "  --threads N      worker threads (default: the pipeline's `threads:`, else 1)\n"
     "  --out DIR        output folder (default out/<pipeline>/); receives the resolved\n"
     "                   pipeline (pipeline.resolved.yaml) and versions.json\n"
@@ -198,13 +199,14 @@ int run_command(const GlobalOptions& global, const std::vector<std::string>& raw
   const auto stats = args.value("--stats");
   const bool quiet = args.flag("--quiet");
   const std::string file = args.positionals(1, "PIPELINE")[0];
-  const std::int64_t max_frames = frames ? parse_count(*frames, "--frames", 1) : -1;
+  std::int64_t max_frames = frames ? parse_count(*frames, "--frames", 1) : -1;
   const int thread_count = threads ? int(parse_count(*threads, "--threads", 1)) : 0;
 
   const PluginRegistry registry = load_registry(global);
   auto pipeline = load_pipeline(registry, file, sets, out_dir);
   if (!pipeline) return 1;
   if (thread_count > 0) pipeline->threads = thread_count;
+  if (max_frames < 0 && pipeline->config.frames) max_frames = *pipeline->config.frames;
 
   fs::create_directories(pipeline->output_dir);
   write_file(pipeline->output_dir / "pipeline.resolved.yaml", pipeline->resolved_yaml());

@@ -76,8 +76,8 @@ struct FileContent {
   std::optional<std::pair<std::string, SourceLocation>> extends;
 };
 
-const std::vector<std::string> kTopKeys = {"pipeline", "doc", "extends", "threads", "on_error",
-                                           "stages"};
+const std::vector<std::string> kTopKeys = {"pipeline", "doc",      "extends", "threads",
+                                           "frames",   "on_error", "stages"};
 const std::vector<std::string> kStageKeys = {"use", "params", "inputs", "enabled", "doc"};
 
 bool scalar_to_bool(const RawValue& v, bool& out) {
@@ -115,6 +115,17 @@ void parse_threads(const RawValue& v, PipelineConfig& c, Diagnostics& d) {
     c.threads_where = v.where;
   } catch (const std::exception&) {
     d.error(v.where, "'threads' must be an integer from 1 to 256, not " + v.describe());
+  }
+}
+
+void parse_frames(const RawValue& v, PipelineConfig& c, Diagnostics& d) {
+  try {
+    std::size_t used = 0;
+    const long long n = v.kind == RawValue::Kind::scalar ? std::stoll(v.scalar, &used) : 0;
+    if (used != v.scalar.size() || n < 1) throw std::invalid_argument("");
+    c.frames = n;
+  } catch (const std::exception&) {
+    d.error(v.where, "'frames' must be an integer >= 1, not " + v.describe());
   }
 }
 
@@ -216,6 +227,8 @@ FileContent parse_file(const RawValue& root, const std::string& name, const fs::
       if (auto s = expect_string(v, "'extends'", d)) content.extends = {{*s, v.where}};
     } else if (key == "threads") {
       parse_threads(v, content.config, d);
+    } else if (key == "frames") {
+      parse_frames(v, content.config, d);
     } else if (key == "on_error") {
       parse_on_error(v, content.config.on_error, d);
       content.on_error_written = true;
@@ -236,8 +249,8 @@ FileContent parse_file(const RawValue& root, const std::string& name, const fs::
       }
     } else {
       d.error(k.where, "unknown key '" + key + "'" + did_you_mean(key, kTopKeys) +
-                           "; a pipeline file has pipeline, doc, extends, threads, on_error, "
-                           "stages");
+                           "; a pipeline file has pipeline, doc, extends, threads, frames, "
+                           "on_error, stages");
     }
   }
   if (!has_stages && !content.extends)
@@ -259,6 +272,7 @@ void merge_into(PipelineConfig& base, FileContent&& derived, Diagnostics& d) {
     base.threads = derived.config.threads;
     base.threads_where = derived.config.threads_where;
   }
+  if (derived.config.frames) base.frames = derived.config.frames;
   if (derived.on_error_written) base.on_error = derived.config.on_error;
   for (auto& patch : derived.stages) {
     StageConfig* existing = base.find_stage(patch.stage.id);
@@ -345,7 +359,8 @@ void apply_override(PipelineConfig& config, const std::string& assignment,
   const auto dot = assignment.substr(0, eq).find('.');
   const SourceLocation whole{origin, 1, 1};
   if (eq == std::string::npos || eq == 0) {
-    diagnostics.error(whole, "expected STAGE.PARAM=VALUE (or threads=N, on_error=stop|skip_frame)");
+    diagnostics.error(whole,
+                      "expected STAGE.PARAM=VALUE (or threads=N, frames=N, on_error=stop|skip_frame)");
     return;
   }
   const std::string lhs = assignment.substr(0, eq);
@@ -357,10 +372,11 @@ void apply_override(PipelineConfig& config, const std::string& assignment,
   if (diagnostics.items().size() != errors_before) return;
   if (dot == std::string::npos) {
     if (lhs == "threads") parse_threads(value, config, diagnostics);
+    else if (lhs == "frames") parse_frames(value, config, diagnostics);
     else if (lhs == "on_error") parse_on_error(value, config.on_error, diagnostics);
     else
-      diagnostics.error(whole, "'" + lhs + "' is not STAGE.PARAM, 'threads' or 'on_error'" +
-                                   did_you_mean(lhs, {"threads", "on_error"}));
+      diagnostics.error(whole, "'" + lhs + "' is not STAGE.PARAM, 'threads', 'frames' or 'on_error'" +
+                                   did_you_mean(lhs, {"threads", "frames", "on_error"}));
     return;
   }
   const std::string stage_id = lhs.substr(0, dot);

@@ -406,6 +406,7 @@ std::string ValidatedPipeline::resolved_yaml() const {
   y << "pipeline: " << quoted(config.name) << "\n";
   if (!config.doc.empty()) y << "doc: " << quoted(config.doc) << "\n";
   y << "threads: " << threads << "\n";
+  if (config.frames) y << "frames: " << *config.frames << "\n";
   y << "on_error: " << (config.on_error == OnError::stop ? "stop" : "skip_frame") << "\n";
   y << "stages:\n";
   for (const auto& s : stages) {

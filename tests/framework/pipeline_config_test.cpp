@@ -19,6 +19,7 @@ TEST(PipelineConfig, ReadsStagesInOrderWithLocations) {
   auto c = parse(
       "pipeline: demo\n"
       "threads: 3\n"
+      "frames: 40\n"
       "on_error: skip_frame\n"
       "stages:\n"
       "  src:\n"
@@ -31,14 +32,15 @@ TEST(PipelineConfig, ReadsStagesInOrderWithLocations) {
   ASSERT_TRUE(d.ok()) << d.text();
   EXPECT_EQ(c.name, "demo");
   EXPECT_EQ(c.threads, 3);
+  EXPECT_EQ(c.frames, 40);
   EXPECT_EQ(c.on_error, OnError::skip_frame);
   ASSERT_EQ(c.stages.size(), 2u);
   EXPECT_EQ(c.stages[0].id, "src");
-  EXPECT_EQ(c.stages[0].use_where.line, 6);
+  EXPECT_EQ(c.stages[0].use_where.line, 7);
   EXPECT_EQ(c.stages[0].use_where.column, 10);
   const ParamSetting& count = c.stages[0].params.at("count");
   EXPECT_EQ(count.value.scalar, "4");
-  EXPECT_EQ(count.key_where.line, 7);
+  EXPECT_EQ(count.key_where.line, 8);
   EXPECT_EQ(count.key_where.column, 15);
   EXPECT_EQ(count.value.where.column, 22);
   EXPECT_EQ(c.stages[1].inputs.at("value").stage, "src");
@@ -86,7 +88,7 @@ TEST(PipelineConfig, UnknownKeysAreErrorsWithSuggestions) {
   ASSERT_EQ(d.items().size(), 2u) << d.text();
   EXPECT_EQ(d.items()[0].str(),
             "p.yaml:2:1: error: unknown key 'stagse' (did you mean 'stages'?); a pipeline file "
-            "has pipeline, doc, extends, threads, on_error, stages");
+            "has pipeline, doc, extends, threads, frames, on_error, stages");
   EXPECT_EQ(d.items()[1].where.line, 6);
   EXPECT_EQ(d.items()[1].where.column, 5);
   EXPECT_NE(d.items()[1].message.find("did you mean 'params'?"), std::string::npos);

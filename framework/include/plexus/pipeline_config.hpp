@@ -14,6 +14,7 @@
 // contracts by validate_pipeline() (pipeline.hpp).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -71,6 +72,7 @@ struct PipelineConfig {
   std::string doc;
   std::optional<int> threads;
   SourceLocation threads_where;
+  std::optional<std::int64_t> frames;  // stop after this many frames (`--frames` wins)
   OnError on_error = OnError::stop;
   std::vector<StageConfig> stages;  // in the order written (bases first)
 
@@ -88,8 +90,8 @@ PipelineConfig parse_pipeline_config(const std::string& yaml, const std::string&
                                      Diagnostics& diagnostics);
 
 // Applies one `--set STAGE.PARAM=VALUE`; VALUE is YAML (`0.02`, `[0, 0, 1]`, `true`). Paths
-// given this way resolve against the current directory. `threads=N` and `on_error=...` set the
-// pipeline's own keys.
+// given this way resolve against the current directory. `threads=N`, `frames=N` and
+// `on_error=...` set the pipeline's own keys.
 void apply_override(PipelineConfig& config, const std::string& assignment,
                     Diagnostics& diagnostics);
 
