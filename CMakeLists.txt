@@ -35,8 +35,13 @@ find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
-# Debian's VTK (pulled in by PCL's io component) names MPI::MPI_C in its link interface.
+# Debian's VTK (reached through PCL's io component) names MPI::MPI_C in the link interface of
+# its VTK::mpi target without finding MPI itself. Nothing here uses VTK's MPI module: an empty
+# stand-in keeps CMake's generate step from failing when a target links pcl_io.
 find_package(MPI QUIET COMPONENTS C)
+if(NOT TARGET MPI::MPI_C)
+  add_library(MPI::MPI_C INTERFACE IMPORTED)
+endif()
 find_package(PCL 1.13 REQUIRED COMPONENTS common io filters kdtree search sample_consensus segmentation)
 
 include(cmake/PlexusPlugin.cmake)
