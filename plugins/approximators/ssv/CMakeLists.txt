@@ -1,0 +1,6 @@
+plexus_add_plugin(NAME ssv SOURCES ssv.cpp ssv_stage.cpp)
+if(PLEXUS_BUILD_TESTS)
+  plexus_add_test(NAME ssv_test SOURCES ssv_test.cpp LIBRARIES plexus_ssv_objects)
+  plexus_add_test(NAME ssv_stage_test SOURCES ssv_stage_test.cpp)
+endif()
+plexus_add_bench(NAME ssv_bench SOURCES ssv_bench.cpp LIBRARIES plexus_ssv_objects)
