@@ -59,11 +59,13 @@ plexus::StageContract PcdSequence::contract() {
   return plexus::ContractBuilder("pcd_sequence", plexus::StageKind::source)
       .doc("Replays PCD files (ascii, binary, binary_compressed) one per frame, in lexicographic "
            "order of their names, with optional world-from-camera poses from a TUM-ordered file "
-           "and the files' `label` field as ground truth.")
+           "or a lepp3 recording's params.txt, and the files' `label` field as ground truth.")
       .output<plexus::Cloud>("cloud",
                              "x, y, z of the file in frame \"camera\"; organized (width x height, "
                              "NaN kept) when the file is")
-      .output<plexus::Pose>("pose", "world from camera, from `poses`; only when `poses` is given")
+      .output<plexus::Pose>("pose",
+                            "world from camera, from `poses` or (format lepp3) params.txt; only "
+                            "with one of them")
       .output<plexus::Labels>("labels",
                               "the file's `label` field, one per cloud point; only for files "
                               "that have one")
@@ -72,6 +74,11 @@ plexus::StageContract PcdSequence::contract() {
       .param(ParamSpec::input_path("poses").doc(
           "one pose per file, in order: 'stamp tx ty tz qx qy qz qw' (TUM) or the 7 columns "
           "without stamp; world from camera; '#' lines and blank lines skipped"))
+      .param(ParamSpec::choice("format", "pcd", {"pcd", "lepp3"})
+                 .doc("pcd: the clouds alone (poses from `poses`, if given); lepp3: a lepp3 "
+                      "recording, poses from params.txt beside the clouds (row frame_num k = "
+                      "k-th file in name order; R transposed and orthonormalised; its stamps "
+                      "ignored), not together with `poses`"))
       .param(ParamSpec::boolean("loop", false).doc("start again after the last file"))
       .param(ParamSpec::real("rate_hz", 0.0).unit("Hz").at_least(0.0).doc(
           "at most this many frames per second (sleeps); 0 = as fast as possible"))
@@ -83,7 +90,13 @@ void PcdSequence::configure(const plexus::Params& params) {
   loop_ = params.boolean("loop");
   rate_hz_ = params.real("rate_hz");
   poses_.clear();
-  if (params.has("poses")) {
+  if (params.string("format") == "lepp3") {
+    if (params.has("poses"))
+      throw plexus::ParamError("poses",
+                               "format: lepp3 takes the poses from params.txt beside the clouds; "
+                               "give either `poses` (with format: pcd) or format: lepp3");
+    poses_ = lepp3_poses(files_);
+  } else if (params.has("poses")) {
     try {
       poses_ = read_pose_file(params.path("poses"));
     } catch (const plexus::Error& e) {  // reported at the `poses` line of the pipeline file
@@ -106,6 +119,34 @@ void PcdSequence::configure(const plexus::Params& params) {
   next_file_ = 0;
   lap_ = 0;
   frames_emitted_ = 0;
+}
+
+std::vector<StampedPose> lepp3_poses(const std::vector<fs::path>& files) {
+  const fs::path file = files.front().parent_path() / "params.txt";
+  std::vector<Lepp3Row> rows;
+  try {
+    rows = read_lepp3_params(file);
+  } catch (const plexus::Error& e) {  // format: lepp3 is what asked for this file
+    throw plexus::ParamError("format", std::string(e.what()) +
+                                           " (format: lepp3 reads the poses from params.txt "
+                                           "beside the clouds)");
+  }
+  // Row frame_num k is the pose of the k-th file in name order; rows beyond are ignored.
+  std::vector<StampedPose> poses(files.size());
+  std::vector<bool> found(files.size(), false);
+  for (const Lepp3Row& row : rows) {
+    if (row.frame_num >= static_cast<std::int64_t>(files.size())) continue;
+    poses[static_cast<std::size_t>(row.frame_num)] = row.pose;
+    found[static_cast<std::size_t>(row.frame_num)] = true;
+  }
+  for (std::size_t i = 0; i < files.size(); ++i)
+    if (!found[i])
+      throw plexus::ParamError(
+          "format", file.string() + " has " + std::to_string(rows.size()) +
+                        " rows but none with frame_num " + std::to_string(i) + ", the pose of " +
+                        files[i].filename().string() + " (row frame_num k is the pose of the "
+                        "k-th of the " + std::to_string(files.size()) + " clouds in name order)");
+  return poses;
 }
 
 double PcdSequence::stamp_of_frame(std::size_t file_index) const {

@@ -7,7 +7,10 @@
 //
 // One file per tick in plain lexicographic order of the file names (learn10.pcd comes before
 // learn2.pcd; name files with zero-padded numbers). With `poses`, line k of that file is the
-// world-from-camera pose of the k-th file. See README.md for the stamp rules.
+// world-from-camera pose of the k-th file; with `format: lepp3`, the row of params.txt whose
+// frame_num is k. See README.md for the stamp rules.
+//
+//   params: { path: ../../shared/data/lola_recording, format: lepp3 }   # cloud + pose
 #pragma once
 
 #include <chrono>
@@ -27,6 +30,11 @@ namespace pcd_sequence {
 // component as a shell glob (fnmatch: * ? [...]; a leading '.' is matched only explicitly).
 // Throws plexus::ParamError on "path" when the folder does not exist or nothing matches.
 std::vector<std::filesystem::path> list_pcd_files(const std::filesystem::path& path);
+
+// One pose per file from the params.txt in the files' folder (a lepp3 recording): the row
+// whose frame_num is k for the k-th file; stamps unset. Throws plexus::ParamError on "format"
+// when the file is missing or malformed or has no row for some file.
+std::vector<StampedPose> lepp3_poses(const std::vector<std::filesystem::path>& files);
 
 class PcdSequence final : public plexus::Stage {
  public:

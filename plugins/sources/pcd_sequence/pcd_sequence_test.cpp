@@ -1,5 +1,6 @@
-// pcd_sequence_test.cpp — the PCD reader against pcl::io::loadPCDFile, the pose file parser,
-// and the pcd_sequence source run through StageHarness exactly as a pipeline loads it.
+// pcd_sequence_test.cpp — the PCD reader against pcl::io::loadPCDFile, the pose file parsers
+// (TUM and lepp3 params.txt), and the pcd_sequence source run through StageHarness exactly as a
+// pipeline loads it.
 #include <stdlib.h>
 
 #include <cmath>
@@ -15,6 +16,8 @@
 #include <pcl/conversions.h>
 #include <pcl/io/lzf.h>
 #include <pcl/io/pcd_io.h>
+#include <pcl/sample_consensus/ransac.h>
+#include <pcl/sample_consensus/sac_model_plane.h>
 
 #include "pcd_reader.hpp"
 #include "pcd_sequence.hpp"
@@ -130,6 +133,10 @@ class TempDir : public ::testing::Test {
     c.push_back({id, 0.5f, 2.0f});
     c.push_back({id, -0.5f, 2.5f});
     ASSERT_EQ(pcl::io::savePCDFileBinary((dir_ / name).string(), c), 0);
+  }
+  // A lepp3 params.txt row: translation, R (row by row, camera from world), frame_num, stamp 1.
+  static std::string lepp3_row(const std::string& t, const std::string& r, int frame_num) {
+    return t + "\t" + r + "\t0\t0\t0\t0\t0\t" + std::to_string(frame_num) + "\t1\n";
   }
   std::string params(const std::string& extra = "") const {
     return "{path: '" + dir_.string() + "'" + (extra.empty() ? "" : ", " + extra) + "}";
@@ -810,6 +817,218 @@ TEST(PcdSequenceSource, GlobSelectsMosdFilesInLexicographicOrder) {
   for (std::size_t i = 1; i < files.size(); ++i)
     EXPECT_LT(files[i - 1].filename().string(), files[i].filename().string());
   EXPECT_EQ(files[0].filename(), "learn10.pcd");
+}
+
+// ---------------------------------------------------------------- lepp3 recordings
+
+// Lola's head camera as params.txt writes it: R maps world axes into camera axes, 3 decimals.
+constexpr const char* kLolaR = "0 -1 0 -0.836 -0.032 -0.548 0.548 0.036 -0.837";
+constexpr const char* kLepp3Header =
+    "# t_wr_cl[0],\tt_wr_cl[1],\tt_wr_cl[2],\tR_wr_cl[0][0], ...,\tframe_num,\tstamp\n";
+
+double orthonormality_error(const Eigen::Matrix3d& r) {
+  return (r * r.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+}
+
+TEST_F(TempDir, Lepp3PosesMatchFramesByNumberTransposedAndOrthonormal) {
+  write_tagged("cloud_0000.pcd", 0);
+  write_tagged("cloud_0001.pcd", 1);
+  write_tagged("cloud_0002.pcd", 2);
+  // Rows out of order, an extra row beyond the files (ignored), all stamps 1.
+  write_file(dir_ / "params.txt", std::string(kLepp3Header) + lepp3_row("0 0 1.2", kLolaR, 2) +
+                                      lepp3_row("0 0 1.0", kLolaR, 0) +
+                                      lepp3_row("0 0 1.1", kLolaR, 1) +
+                                      lepp3_row("0 0 9.9", kLolaR, 7));
+  StageHarness source("pcd_sequence", params("format: lepp3, loop: true"));
+  for (int i = 0; i < 7; ++i) {
+    source.run();
+    ASSERT_FALSE(source.ended()) << i;
+    const auto cloud = source.output<plexus::Cloud>("cloud");
+    const auto pose = source.output<plexus::Pose>("pose");
+    ASSERT_TRUE(pose) << i;
+    const int file = i % 3;
+    EXPECT_EQ(cloud->points[0].x, static_cast<float>(file));
+    EXPECT_DOUBLE_EQ(pose->world_from_sensor.translation().z(), 1.0 + 0.1 * file) << i;
+    EXPECT_EQ(pose->frame_id, plexus::kWorldFrame);
+    EXPECT_EQ(pose->sensor_frame_id, "camera");
+    // Stamps from the frame count (the file's stamps are all 1), growing across laps.
+    EXPECT_DOUBLE_EQ(pose->stamp, i / 30.0) << i;
+    EXPECT_DOUBLE_EQ(cloud->stamp, pose->stamp);
+    const Eigen::Matrix3d rotation = pose->world_from_sensor.linear();
+    EXPECT_LT(orthonormality_error(rotation), 1e-9);
+    EXPECT_NEAR(rotation.determinant(), 1.0, 1e-9);
+    // Transposed: the optical axis (camera z) points forward and down in the world, the
+    // camera's x (right) is the world's −y.
+    const Eigen::Vector3d forward = rotation * Eigen::Vector3d::UnitZ();
+    EXPECT_TRUE(forward.isApprox(Eigen::Vector3d(0.548, 0.036, -0.837), 0.05)) << forward.transpose();
+    EXPECT_TRUE((rotation * Eigen::Vector3d::UnitX()).isApprox(-Eigen::Vector3d::UnitY(), 0.05));
+  }
+}
+
+TEST_F(TempDir, Lepp3OdometryMovesTheCameraAsLepp3Does) {
+  write_tagged("cloud_0000.pcd", 0);
+  // A level camera looking along world x (R exact), 1 m up; stance-foot odometry
+  // (0.5, 0.2, 0) and phi_z_odo 0.3 rad: world = Rz(0.3)ᵀ (Rᵀ p + t + t_odo).
+  write_file(dir_ / "params.txt", "0 0 1\t0 -1 0 0 0 -1 1 0 0\t0.5 0.2 0\t0.3\t1\t0\t1\n");
+  StageHarness source("pcd_sequence", params("format: lepp3"));
+  source.run();
+  const auto pose = source.output<plexus::Pose>("pose");
+  ASSERT_TRUE(pose);
+  Eigen::Matrix3d r;
+  r << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+  const Eigen::Matrix3d yaw_back = Eigen::AngleAxisd(-0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.1, -0.2, 2.0)}) {
+    const Eigen::Vector3d expected = yaw_back * (r.transpose() * p + Eigen::Vector3d(0, 0, 1) +
+                                                 Eigen::Vector3d(0.5, 0.2, 0));
+    EXPECT_TRUE((pose->world_from_sensor * p).isApprox(expected, 1e-12))
+        << (pose->world_from_sensor * p).transpose() << " vs " << expected.transpose();
+  }
+}
+
+TEST_F(TempDir, Lepp3RefusesPosesTogether) {
+  write_tagged("cloud_0000.pcd", 0);
+  write_file(dir_ / "params.txt", lepp3_row("0 0 1", kLolaR, 0));
+  write_file(dir_ / "poses.txt", "0 0 0 0 0 0 1\n");
+  try {
+    StageHarness source("pcd_sequence", params("format: lepp3, poses: '" +
+                                               (dir_ / "poses.txt").string() + "'"));
+    ADD_FAILURE() << "configured with format lepp3 and poses";
+  } catch (const plexus::ParamError& e) {
+    EXPECT_EQ(e.param(), "poses");
+    EXPECT_NE(std::string(e.what()).find("format: lepp3 takes the poses from params.txt"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(TempDir, Lepp3ParamsErrorsAreOnFormatAndSayWhatIsWrong) {
+  write_tagged("cloud_0000.pcd", 0);
+  write_tagged("cloud_0001.pcd", 1);
+  write_tagged("cloud_0002.pcd", 2);
+  const auto message_for = [&](const std::string& params_txt) -> std::string {
+    if (params_txt.empty())
+      fs::remove(dir_ / "params.txt");
+    else
+      write_file(dir_ / "params.txt", params_txt);
+    try {
+      StageHarness source("pcd_sequence", params("format: lepp3"));
+    } catch (const plexus::ParamError& e) {
+      EXPECT_EQ(e.param(), "format");
+      return e.what();
+    }
+    ADD_FAILURE() << "configured with params.txt:\n" << params_txt;
+    return {};
+  };
+  const std::string file = (dir_ / "params.txt").string();
+  const std::string rows01 = lepp3_row("0 0 1", kLolaR, 0) + lepp3_row("0 0 1", kLolaR, 1);
+  EXPECT_NE(message_for("").find(file + ": no such file (format: lepp3 reads the poses from "
+                                        "params.txt beside the clouds)"),
+            std::string::npos);
+  EXPECT_NE(message_for(std::string(kLepp3Header) + rows01)
+                .find(file + " has 2 rows but none with frame_num 2, the pose of cloud_0002.pcd"),
+            std::string::npos);
+  EXPECT_NE(message_for(rows01 + "0 0 1 0 -1 0 -0.836 -0.032 -0.548 0.548 0.036 -0.837 0 0 0 0 0 2\n")
+                .find(file + ":3: malformed lepp3 row: 18 columns, expected 19"),
+            std::string::npos);
+  EXPECT_NE(message_for(rows01 + lepp3_row("0 0 x", kLolaR, 2)).find(file + ":3: malformed lepp3 row: column 3 'x'"),
+            std::string::npos);
+  EXPECT_NE(message_for(rows01 + lepp3_row("0 0 nan", kLolaR, 2)).find("NaN or infinite value in column 3"),
+            std::string::npos);
+  EXPECT_NE(message_for(rows01 + lepp3_row("0 0 1", kLolaR, 1)).find(file + ":3: frame_num 1 repeats line 2"),
+            std::string::npos);
+  const std::string half_frame = rows01 + "0 0 1 " + kLolaR + " 0 0 0 0 0 2.5 1\n";
+  EXPECT_NE(message_for(half_frame).find(file + ":3: frame_num (column 18) '2.5' is not a non-negative integer"),
+            std::string::npos);
+  EXPECT_NE(message_for(rows01 + lepp3_row("0 0 1", "1 0 0 0 1 0 0 0 -1", 2))
+                .find(file + ":3: rotation R has determinant -1"),
+            std::string::npos);
+  EXPECT_NE(message_for(rows01 + lepp3_row("0 0 1", "0.8 0 0 0 0.8 0 0 0 0.8", 2))
+                .find(file + ":3: rotation R is 0.2"),
+            std::string::npos);
+}
+
+// A RANSAC plane (1.5 cm threshold, PCL's fixed seed: repeatable) through the world-frame
+// points with x and z in the given ranges, refined by least squares on its inliers.
+struct PlatformFit {
+  std::size_t slice_points = 0, inliers = 0;
+  double tilt_deg = 90.0;            // between the normal and +z
+  double height = 0.0;               // the plane's z at its inliers' centroid
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+};
+PlatformFit fit_platform(const plexus::Cloud& cloud, const plexus::Pose& pose, double x_min,
+                         double x_max, double z_min, double z_max) {
+  auto slice = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  for (const auto& p : cloud.points) {
+    if (!std::isfinite(p.x)) continue;
+    const Eigen::Vector3d w = pose.world_from_sensor * Eigen::Vector3d(p.x, p.y, p.z);
+    if (w.x() >= x_min && w.x() <= x_max && w.z() >= z_min && w.z() <= z_max)
+      slice->push_back(pcl::PointXYZ(static_cast<float>(w.x()), static_cast<float>(w.y()),
+                                     static_cast<float>(w.z())));
+  }
+  PlatformFit fit;
+  fit.slice_points = slice->size();
+  if (slice->size() < 100) return fit;
+  auto model = std::make_shared<pcl::SampleConsensusModelPlane<pcl::PointXYZ>>(slice);
+  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, 0.015);
+  if (!ransac.computeModel()) return fit;
+  std::vector<int> inliers;
+  ransac.getInliers(inliers);
+  Eigen::VectorXf coefficients, refined;
+  ransac.getModelCoefficients(coefficients);
+  model->optimizeModelCoefficients(inliers, coefficients, refined);
+  // a x + b y + c z + d = 0 with a unit normal pointing up.
+  Eigen::Vector4d plane = refined.cast<double>() / refined.head<3>().cast<double>().norm();
+  if (plane[2] < 0) plane = -plane;
+  fit.inliers = inliers.size();
+  fit.tilt_deg = std::acos(std::min(1.0, plane[2])) * 180.0 / M_PI;
+  for (int i : inliers) fit.centroid += slice->points[i].getVector3fMap().cast<double>();
+  fit.centroid /= static_cast<double>(inliers.size());
+  fit.height = -(plane[0] * fit.centroid.x() + plane[1] * fit.centroid.y() + plane[3]) / plane[2];
+  return fit;
+}
+
+// The real recording moved into the world by its lepp3 poses: the camera 1.78 m up, and the
+// walking platform within 3° of horizontal (shared/data/README.md). Its height: the world
+// origin is on the ground where the robot stands (seed 000, IV-A), so the platform just in front
+// of the feet (x 0.3–0.9 m) is at z ≈ 0. README.md says "z ≈ 0.03 m"; the data do not bear that
+// out with lepp3's transform (nor with the raw or otherwise orthonormalised Rᵀ): the plane
+// through x 0.7–2.5 m lies at z −0.017…−0.019 m at its centroid (x ≈ 1.2 m), tilted 1.5–2.4°
+// down ahead (the recorded pitch is about 2° off), so only its tilt is checked there.
+TEST(PcdSequenceSource, Lepp3LolaPlatformIsHorizontalUnderTheCamera) {
+  PLEXUS_REQUIRE_SHARED_DATA(dir, "lola_recording");
+  StageHarness source("pcd_sequence", "{path: '" + dir.string() + "', format: lepp3}");
+  for (int frame = 0; frame < 4; ++frame) {
+    source.run();
+    ASSERT_FALSE(source.ended()) << frame;
+    const auto cloud = source.output<plexus::Cloud>("cloud");
+    const auto pose = source.output<plexus::Pose>("pose");
+    ASSERT_TRUE(pose);
+    EXPECT_DOUBLE_EQ(pose->stamp, frame / 30.0);
+    const Eigen::Matrix3d rotation = pose->world_from_sensor.linear();
+    EXPECT_LT(orthonormality_error(rotation), 1e-9);
+    EXPECT_NEAR(rotation.determinant(), 1.0, 1e-9);
+    EXPECT_TRUE(pose->world_from_sensor.translation().isApprox(Eigen::Vector3d(0, 0, 1.78)));
+    EXPECT_NO_THROW(plexus::require_valid(*pose, "test", 1e-9));
+
+    const PlatformFit ahead = fit_platform(*cloud, *pose, 0.7, 2.5, -0.05, 0.1);
+    ASSERT_GT(ahead.slice_points, 10000u) << frame;
+    EXPECT_GT(ahead.inliers, ahead.slice_points / 2) << "the platform dominates the slice";
+    EXPECT_LT(ahead.tilt_deg, 3.0) << frame;
+    EXPECT_NEAR(ahead.height, -0.018, 0.015) << frame;  // measured, see above
+
+    const PlatformFit near = fit_platform(*cloud, *pose, 0.3, 0.9, -0.05, 0.1);
+    ASSERT_GT(near.slice_points, 10000u) << frame;
+    EXPECT_GT(near.inliers, near.slice_points / 2);
+    EXPECT_LT(near.tilt_deg, 3.0) << frame;
+    EXPECT_NEAR(near.height, 0.0, 0.015) << frame;
+    std::printf("lola frame %d: plane x 0.7-2.5 m: %zu of %zu points, tilt %.2f deg, z %.4f m at "
+                "(%.2f, %.2f); plane x 0.3-0.9 m: tilt %.2f deg, z %.4f m at (%.2f, %.2f)\n",
+                frame, ahead.inliers, ahead.slice_points, ahead.tilt_deg, ahead.height,
+                ahead.centroid.x(), ahead.centroid.y(), near.tilt_deg, near.height,
+                near.centroid.x(), near.centroid.y());
+  }
+  source.run();
+  EXPECT_TRUE(source.ended());
 }
 
 }  // namespace
