@@ -199,14 +199,13 @@ int run_command(const GlobalOptions& global, const std::vector<std::string>& raw
   const auto stats = args.value("--stats");
   const bool quiet = args.flag("--quiet");
   const std::string file = args.positionals(1, "PIPELINE")[0];
-  std::int64_t max_frames = frames ? parse_count(*frames, "--frames", 1) : -1;
+  const std::int64_t max_frames = frames ? parse_count(*frames, "--frames", 1) : -1;
   const int thread_count = threads ? int(parse_count(*threads, "--threads", 1)) : 0;
 
   const PluginRegistry registry = load_registry(global);
   auto pipeline = load_pipeline(registry, file, sets, out_dir);
   if (!pipeline) return 1;
   if (thread_count > 0) pipeline->threads = thread_count;
-  if (max_frames < 0 && pipeline->config.frames) max_frames = *pipeline->config.frames;
 
   fs::create_directories(pipeline->output_dir);
   write_file(pipeline->output_dir / "pipeline.resolved.yaml", pipeline->resolved_yaml());
@@ -221,6 +220,7 @@ int run_command(const GlobalOptions& global, const std::vector<std::string>& raw
   }
 
   const bool progress = !quiet && isatty(STDERR_FILENO);
+  const std::int64_t total = max_frames > 0 ? max_frames : pipeline->config.frames.value_or(0);
   const auto start = std::chrono::steady_clock::now();
   auto last_print = start;
   RunOptions options;
@@ -234,7 +234,7 @@ int run_command(const GlobalOptions& global, const std::vector<std::string>& raw
     last_print = now;
     const double seconds = std::chrono::duration<double>(now - start).count();
     std::fprintf(stderr, "\rframe %lld%s  %.1f fps   ", static_cast<long long>(done),
-                 max_frames > 0 ? ("/" + std::to_string(max_frames)).c_str() : "",
+                 total > 0 ? ("/" + std::to_string(total)).c_str() : "",
                  seconds > 0 ? double(done) / seconds : 0.0);
     std::fflush(stderr);
   };

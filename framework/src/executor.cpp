@@ -250,7 +250,9 @@ RunReport Executor::run(const RunOptions& options) {
     if (options.on_error) options.on_error(message);
   };
 
-  for (std::int64_t frame = 0; options.max_frames < 0 || frame < options.max_frames; ++frame) {
+  const std::int64_t max_frames =
+      options.max_frames >= 0 ? options.max_frames : m.pipeline.config.frames.value_or(-1);
+  for (std::int64_t frame = 0; max_frames < 0 || frame < max_frames; ++frame) {
     if (options.stop_requested && options.stop_requested->load()) {
       report.interrupted = true;
       break;

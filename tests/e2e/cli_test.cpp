@@ -295,6 +295,19 @@ TEST_F(CliTest, EveryPipelineInTheRepositoryValidates) {
   EXPECT_GT(count, 0);
 }
 
+// The benchmark baselines validate too (with the baseline plugins).
+TEST_F(CliTest, EveryBenchmarkPipelineValidates) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(kSource / "bench")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++count;
+    auto r = plexus({"--plugin-path", (kBinary / "bench" / "plugins").string(), "validate",
+                     entry.path().string()});
+    EXPECT_EQ(r.exit_code, 0) << entry.path() << "\n" << r.err;
+  }
+  EXPECT_GT(count, 0);
+}
+
 // docs/stages.md is generated from the contracts; it must match what they say now.
 TEST_F(CliTest, StageReferenceIsUpToDate) {
   auto r = plexus({"describe", "--all", "--markdown"}, {"PLEXUS_PLUGIN_PATH"});

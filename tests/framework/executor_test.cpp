@@ -225,6 +225,15 @@ TEST(Executor, MaxFramesLimitsTheRun) {
   EXPECT_FALSE(report.end_of_stream);
 }
 
+TEST(Executor, ThePipelinesFramesKeyLimitsTheRunUnlessOverridden) {
+  TempDir dir;
+  const auto p = build(std::string("frames: 4\n") + kFourBranches, dir.path());
+  EXPECT_EQ(run(p).frames, 4);
+  RunOptions options;
+  options.max_frames = 6;
+  EXPECT_EQ(run(p, options).frames, 6);
+}
+
 TEST(Percentile, InterpolatesBetweenRanks) {
   EXPECT_EQ(percentile({}, 50), 0.0);
   EXPECT_DOUBLE_EQ(percentile({3, 1, 2}, 50), 2.0);

@@ -50,7 +50,7 @@ struct RunReport {
 };
 
 struct RunOptions {
-  std::int64_t max_frames = -1;                 // < 0: until the sources end
+  std::int64_t max_frames = -1;  // < 0: the pipeline's `frames:`, else until the sources end
   int threads = 0;                              // 0: the pipeline's `threads`
   const std::atomic<bool>* stop_requested = nullptr;
   // Called after every tick with the number of frames done so far.
