@@ -6,6 +6,8 @@
 //
 // Exit codes: 0 success, 1 invalid pipeline or run-time failure, 2 usage error. Errors go to
 // stderr, results to stdout.
+#include <malloc.h>
+
 #include <csignal>
 #include <cstring>
 #include <exception>
@@ -32,7 +34,21 @@ const char* kUsage =
 
 }  // namespace
 
+// Every frame allocates and frees the same few large buffers (VGA clouds, voxel maps). With
+// glibc's defaults those come from fresh mmap()s or a heap trimmed back after each frame, and
+// on this kind of virtual machine the page faults of touching them again cost more than the
+// work itself (to_world on a real recording: 13 ms instead of 0.6 ms). Keep freed memory in
+// the process: the footprint stays at one frame's peak, and no frame pays for page faults.
+namespace {
+void keep_frame_memory() {
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 64 << 20);
+}
+}  // namespace
+
 int main(int argc, char** argv) {
+  keep_frame_memory();
   std::vector<std::string> args(argv + 1, argv + argc);
   plexus::cli::GlobalOptions global;
   std::size_t i = 0;
