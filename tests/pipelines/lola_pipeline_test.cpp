@@ -316,11 +316,13 @@ TEST(LolaRecording, TheThreeObstaclesAreRealCoveredAndAlone) {
       const Eigen::Vector3d q(p.x, p.y, p.z);
       if (!std::isfinite(p.z) || q.z() < 0.07 || !box.contains(q, 0.0)) continue;
       ++points;
-      outside += outside_by(q, *last_real) > 0.02;
+      outside += outside_by(q, *last_real) > 0.01;
     }
+    std::cout << box.name << ": " << outside << " of " << points
+              << " points more than 1 cm (the voxel size) outside the real SSVs\n";
     EXPECT_GT(points, 100u) << box.name;
-    EXPECT_LE(double(outside), 0.01 * double(points)) << box.name << ": " << outside << " of "
-                                                      << points << " points outside the SSVs";
+    EXPECT_EQ(outside, 0u) << box.name << ": " << outside << " of " << points
+                           << " points outside the SSVs";
   }
   // Nothing real on the platform away from the three obstacles.
   for (const auto& o : last_real->objects) {
