@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "args.hpp"
 #include "describe.hpp"
 #include "plexus/executor.hpp"
 #include "plexus/pipeline.hpp"
@@ -33,67 +34,7 @@ extern "C" void on_sigint(int) {
   std::signal(SIGINT, SIG_DFL);
 }
 
-// A minimal argument scanner: flags with values, boolean flags, and positionals.
-class Args {
- public:
-  Args(const std::vector<std::string>& args, const char* help) : args_(args), help_(help) {}
-
-  bool wants_help() const {
-    for (const auto& a : args_)
-      if (a == "--help" || a == "-h") return true;
-    return false;
-  }
-  const char* help() const { return help_; }
-
-  // Consumes every `--name VALUE` (and `--name=VALUE`).
-  std::vector<std::string> values(const std::string& name) {
-    std::vector<std::string> out;
-    for (std::size_t i = 0; i < args_.size();) {
-      if (args_[i] == name) {
-        if (i + 1 >= args_.size()) throw UsageError(name + " needs a value");
-        out.push_back(args_[i + 1]);
-        args_.erase(args_.begin() + long(i), args_.begin() + long(i) + 2);
-      } else if (args_[i].rfind(name + "=", 0) == 0) {
-        out.push_back(args_[i].substr(name.size() + 1));
-        args_.erase(args_.begin() + long(i));
-      } else {
-        ++i;
-      }
-    }
-    return out;
-  }
-  std::optional<std::string> value(const std::string& name) {
-    auto v = values(name);
-    if (v.size() > 1) throw UsageError(name + " given more than once");
-    if (v.empty()) return std::nullopt;
-    return v.front();
-  }
-  bool flag(const std::string& name) {
-    bool found = false;
-    for (std::size_t i = 0; i < args_.size();) {
-      if (args_[i] == name) {
-        found = true;
-        args_.erase(args_.begin() + long(i));
-      } else {
-        ++i;
-      }
-    }
-    return found;
-  }
-  // What is left must be exactly `count` positionals.
-  std::vector<std::string> positionals(std::size_t count, const char* what) {
-    for (const auto& a : args_)
-      if (a.size() > 1 && a[0] == '-') throw UsageError("unknown option '" + a + "'");
-    if (args_.size() != count)
-      throw UsageError(args_.size() < count ? std::string("missing ") + what
-                                            : "unexpected argument '" + args_.back() + "'");
-    return args_;
-  }
-
- private:
-  std::vector<std::string> args_;
-  const char* help_;
-};
+}  // namespace
 
 std::int64_t parse_count(const std::string& text, const std::string& option, std::int64_t min) {
   try {
@@ -110,8 +51,6 @@ std::string pipeline_name(const PipelineConfig& config) {
   return config.name.empty() ? config.file.stem().string() : config.name;
 }
 
-// Reads, overrides and validates a pipeline; prints the diagnostics and returns nullopt when
-// it is invalid.
 std::optional<ValidatedPipeline> load_pipeline(const PluginRegistry& registry,
                                                const std::string& file,
                                                const std::vector<std::string>& sets,
@@ -133,6 +72,8 @@ std::optional<ValidatedPipeline> load_pipeline(const PluginRegistry& registry,
   }
   return pipeline;
 }
+
+namespace {
 
 const char* kRunHelp =
     "usage: plexus run PIPELINE [--frames N] [--set STAGE.PARAM=VALUE]... [--threads N]\n"
@@ -170,6 +111,8 @@ std::string versions_json(const PluginRegistry& registry, const ValidatedPipelin
   return j.dump(2) + "\n";
 }
 
+}  // namespace
+
 void write_file(const fs::path& path, const std::string& text) {
   const fs::path tmp = path.string() + ".tmp";
   {
@@ -180,10 +123,53 @@ void write_file(const fs::path& path, const std::string& text) {
   fs::rename(tmp, path);  // whole or not at all
 }
 
-}  // namespace
-
 PluginRegistry load_registry(const GlobalOptions& global) {
   return PluginRegistry::load(plugin_search_path(global.plugin_paths));
+}
+
+std::optional<RunReport> execute_pipeline(const PluginRegistry& registry,
+                                          const ValidatedPipeline& pipeline,
+                                          std::int64_t max_frames, bool quiet) {
+  fs::create_directories(pipeline.output_dir);
+  write_file(pipeline.output_dir / "pipeline.resolved.yaml", pipeline.resolved_yaml());
+  write_file(pipeline.output_dir / "versions.json", versions_json(registry, pipeline));
+
+  std::optional<Executor> executor;
+  try {
+    executor.emplace(pipeline, registry);
+  } catch (const PipelineError& e) {
+    std::cerr << e.what();
+    return std::nullopt;
+  }
+
+  const bool progress = !quiet && isatty(STDERR_FILENO);
+  const std::int64_t total = max_frames > 0 ? max_frames : pipeline.config.frames.value_or(0);
+  const auto start = std::chrono::steady_clock::now();
+  auto last_print = start;
+  RunOptions options;
+  options.max_frames = max_frames;
+  options.stop_requested = &g_stop;
+  options.on_error = [](const std::string& message) { std::cerr << "error: " << message << "\n"; };
+  options.on_frame = [&](std::int64_t done) {
+    if (!progress) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_print < std::chrono::milliseconds(100)) return;
+    last_print = now;
+    const double seconds = std::chrono::duration<double>(now - start).count();
+    std::fprintf(stderr, "\rframe %lld%s  %.1f fps   ", static_cast<long long>(done),
+                 total > 0 ? ("/" + std::to_string(total)).c_str() : "",
+                 seconds > 0 ? double(done) / seconds : 0.0);
+    std::fflush(stderr);
+  };
+  g_stop.store(false);
+  std::signal(SIGINT, on_sigint);
+  RunReport report = executor->run(options);
+  std::signal(SIGINT, SIG_DFL);
+  executor.reset();  // stages are gone (files closed, devices released) before we report
+  if (progress) std::fprintf(stderr, "\r%60s\r", "");
+  if (report.interrupted)
+    std::cerr << "stopped by Ctrl-C after " << report.frames << " frames\n";
+  return report;
 }
 
 int run_command(const GlobalOptions& global, const std::vector<std::string>& raw) {
@@ -206,53 +192,14 @@ int run_command(const GlobalOptions& global, const std::vector<std::string>& raw
   auto pipeline = load_pipeline(registry, file, sets, out_dir);
   if (!pipeline) return 1;
   if (thread_count > 0) pipeline->threads = thread_count;
-
-  fs::create_directories(pipeline->output_dir);
-  write_file(pipeline->output_dir / "pipeline.resolved.yaml", pipeline->resolved_yaml());
-  write_file(pipeline->output_dir / "versions.json", versions_json(registry, *pipeline));
-
-  std::optional<Executor> executor;
-  try {
-    executor.emplace(*pipeline, registry);
-  } catch (const PipelineError& e) {
-    std::cerr << e.what();
-    return 1;
-  }
-
-  const bool progress = !quiet && isatty(STDERR_FILENO);
-  const std::int64_t total = max_frames > 0 ? max_frames : pipeline->config.frames.value_or(0);
-  const auto start = std::chrono::steady_clock::now();
-  auto last_print = start;
-  RunOptions options;
-  options.max_frames = max_frames;
-  options.stop_requested = &g_stop;
-  options.on_error = [](const std::string& message) { std::cerr << "error: " << message << "\n"; };
-  options.on_frame = [&](std::int64_t done) {
-    if (!progress) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_print < std::chrono::milliseconds(100)) return;
-    last_print = now;
-    const double seconds = std::chrono::duration<double>(now - start).count();
-    std::fprintf(stderr, "\rframe %lld%s  %.1f fps   ", static_cast<long long>(done),
-                 total > 0 ? ("/" + std::to_string(total)).c_str() : "",
-                 seconds > 0 ? double(done) / seconds : 0.0);
-    std::fflush(stderr);
-  };
-  g_stop.store(false);
-  std::signal(SIGINT, on_sigint);
-  const RunReport report = executor->run(options);
-  std::signal(SIGINT, SIG_DFL);
-  executor.reset();  // stages are gone (files closed, devices released) before we report
-  if (progress) std::fprintf(stderr, "\r%60s\r", "");
-
-  if (stats) write_file(*stats, stats_json(report));
+  const auto report = execute_pipeline(registry, *pipeline, max_frames, quiet);
+  if (!report) return 1;
+  if (stats) write_file(*stats, stats_json(*report));
   if (!quiet) {
-    print_run_summary(std::cout, report);
+    print_run_summary(std::cout, *report);
     std::cout << "\noutput: " << pipeline->output_dir.string() << "\n";
   }
-  if (report.interrupted)
-    std::cerr << "stopped by Ctrl-C after " << report.frames << " frames\n";
-  return report.failure.empty() ? 0 : 1;
+  return report->failure.empty() ? 0 : 1;
 }
 
 int validate_command(const GlobalOptions& global, const std::vector<std::string>& raw) {

@@ -1,4 +1,4 @@
-// cli/main.cpp — the `plexus` command: run, validate, plugins, describe, graph.
+// cli/main.cpp — the `plexus` command: run, validate, plugins, describe, graph, compare.
 //
 //   plexus run pipelines/lola.yaml --frames 100 --set voxel.leaf=0.02 --stats stats.json
 //   plexus validate pipelines/lola.yaml
@@ -28,6 +28,7 @@ const char* kUsage =
     "  plugins             list the plugin libraries and the stage types they provide\n"
     "  describe TYPE       show a stage type's ports and parameters\n"
     "  graph PIPELINE      print the pipeline as a Graphviz DOT graph\n"
+    "  compare PIPELINE    run segmenter branches side by side, scored and timed\n"
     "\n"
     "Plugins are searched in --plugin-path, then PLEXUS_PLUGIN_PATH (':'-separated), then\n"
     "<exe>/../lib/plexus/plugins. `plexus COMMAND --help` tells more.\n";
@@ -82,6 +83,7 @@ int main(int argc, char** argv) {
     if (command == "plugins") return plexus::cli::plugins_command(global, rest);
     if (command == "describe") return plexus::cli::describe_command(global, rest);
     if (command == "graph") return plexus::cli::graph_command(global, rest);
+    if (command == "compare") return plexus::cli::compare_command(global, rest);
   } catch (const plexus::cli::UsageError& e) {
     std::cerr << "plexus " << command << ": " << e.what() << "\n(see plexus " << command
               << " --help)\n";
@@ -91,7 +93,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::cerr << "plexus: unknown command '" << command << "'"
-            << plexus::did_you_mean(command, {"run", "validate", "plugins", "describe", "graph"})
+            << plexus::did_you_mean(command,
+                                 {"run", "validate", "plugins", "describe", "graph", "compare"})
             << "\n\n"
             << kUsage;
   return 2;

@@ -74,7 +74,7 @@ TEST_F(CliTest, UsageErrorsExitWithTwo) {
   auto bad_option = plexus({"validate", kFourBranches.string(), "--fast"});
   EXPECT_EQ(bad_option.exit_code, 2);
   EXPECT_NE(bad_option.err.find("unknown option '--fast'"), std::string::npos);
-  for (const char* cmd : {"run", "validate", "plugins", "describe", "graph"}) {
+  for (const char* cmd : {"run", "validate", "plugins", "describe", "graph", "compare"}) {
     auto help = plexus({cmd, "--help"});
     EXPECT_EQ(help.exit_code, 0) << cmd;
     EXPECT_NE(help.out.find(std::string("usage: plexus ") + cmd), std::string::npos) << cmd;
@@ -281,6 +281,50 @@ TEST_F(CliTest, GraphPrintsDotWithTypedPortLabels) {
             std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"b\" -> \"ab\" [label=\"value → b\nTestValue\", style=dashed];"),
             std::string::npos) << r.out;
+}
+
+TEST_F(CliTest, CompareScoresAndTimesEachBranch) {
+  const fs::path out = dir_ / "report";
+  auto r = plexus({"compare",
+                   (kSource / "tests" / "e2e" / "pipelines" / "compare_two_tolerances.yaml").string(),
+                   "--out", out.string(), "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("branch   segmenter         mean F1  pooled F1  precision  recall  over  "
+                       "under  median ms  p95 ms"),
+            std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(out / "report.json"));
+  EXPECT_EQ(j["frames"], 6);
+  ASSERT_EQ(j["branches"].size(), 2u);
+  const auto& wide = j["branches"][0];
+  const auto& narrow = j["branches"][1];
+  EXPECT_EQ(wide["branch"], "tol_3cm");
+  EXPECT_EQ(wide["segmenter"], "ransac_euclidean");
+  EXPECT_EQ(wide["evaluator"], "eval_3cm");
+  // The branch is what it alone computes: its voxel grid and segmenter, not the shared source
+  // and world stages, nor its evaluator.
+  EXPECT_EQ(wide["stages"], nlohmann::json::array({"voxel_a", "tol_3cm"}));
+  EXPECT_EQ(narrow["stages"], nlohmann::json::array({"voxel_b", "tol_1cm"}));
+  // 3 cm joins each synthetic object's voxels; 1 cm (the voxel size) shatters them.
+  EXPECT_GE(wide["mean_f1"].get<double>(), 0.9);
+  EXPECT_LT(narrow["mean_f1"].get<double>(), wide["mean_f1"].get<double>());
+  EXPECT_GT(narrow["over"].get<double>(), 0);
+  EXPECT_GT(wide["median_ms"].get<double>(), 0);
+  EXPECT_GE(wide["p95_ms"].get<double>(), wide["median_ms"].get<double>());
+  const std::string csv = slurp(out / "report.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "branch,segmenter,mean F1,pooled F1,precision,recall,over,under,median ms,p95 ms");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);
+  EXPECT_NE(slurp(out / "report.md").find("| tol_3cm | ransac_euclidean |"), std::string::npos);
+  EXPECT_EQ(slurp(out / "chart.png").substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+
+  auto no_out = plexus({"compare", kFourBranches.string()});
+  EXPECT_EQ(no_out.exit_code, 2);
+  EXPECT_NE(no_out.err.find("--out DIR is required"), std::string::npos);
+  auto no_eval = plexus_t({"compare", kFourBranches.string(), "--out", (dir_ / "x").string(),
+                           "--quiet"});
+  EXPECT_EQ(no_eval.exit_code, 1);
+  EXPECT_NE(no_eval.err.find("the pipeline has no segmentation_eval stage"), std::string::npos)
+      << no_eval.err;
 }
 
 // The repository's pipelines validate with the real plugins.
