@@ -1,21 +1,21 @@
 // ransac_euclidean_stage.cpp — the ransac_euclidean segmenter stage (seed 000, IV-B: RANSAC plane
-// removal, then Euclidean clusters) and the plugin's manifest.
+// removal, then Euclidean clusters) and the plugin's manifest (with global_plane_stage.cpp's
+// global_plane).
 #include <chrono>
 #include <numeric>
-#include <sstream>
 
 #include "euclidean_clustering.hpp"
+#include "global_plane_stage.hpp"
 #include "plane_removal.hpp"
 #include "plexus/plexus.hpp"
 #include "plexus/types/cloud.hpp"
 #include "plexus/types/clusters.hpp"
+#include "segmenter_params.hpp"
 
 namespace {
 
 using plexus::segmenters::ClusterOptions;
 using plexus::segmenters::PlaneRemovalOptions;
-
-constexpr double kDefaultEpsAngle = 0.15;  // rad, about 8.6 deg, when `axis` comes alone
 
 double milliseconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
@@ -28,7 +28,8 @@ class RansacEuclidean final : public plexus::Stage {
     using plexus::ParamSpec;
     const PlaneRemovalOptions planes;
     const ClusterOptions clusters;
-    return plexus::ContractBuilder("ransac_euclidean", plexus::StageKind::segmenter)
+    plexus::ContractBuilder builder("ransac_euclidean", plexus::StageKind::segmenter);
+    builder
         .doc("Removes supporting planes by RANSAC, then splits the remaining points into "
              "Euclidean clusters (seed 000, IV-B). Planes are removed while the best one holds "
              "at least min_plane_fraction of the cloud's finite points, up to max_planes; with "
@@ -47,81 +48,28 @@ class RansacEuclidean final : public plexus::Stage {
                                   "d) with unit normal, in the cloud's frame")
         .param(ParamSpec::choice("method", "fast", {"fast", "pcl"})
                    .doc("fast: subsampled RANSAC + exact grid clustering; pcl: PCL's "
-                        "SACSegmentation + EuclideanClusterExtraction (kd-tree)"))
-        .param(ParamSpec::real("distance_threshold", planes.distance_threshold)
-                   .unit("m")
-                   .range(1e-4, 10.0)
-                   .doc("plane inlier distance"))
-        .param(ParamSpec::integer("max_iterations", planes.max_iterations)
-                   .range(1, 1000000)
-                   .doc("RANSAC hypotheses per plane, at most (both stop earlier at 99 % "
-                        "confidence)"))
+                        "SACSegmentation + EuclideanClusterExtraction (kd-tree)"));
+    plexus::segmenters::declare_ransac_params(builder, planes);
+    builder
         .param(ParamSpec::real("min_plane_fraction", planes.min_plane_fraction)
                    .range(0.0, 1.0)
                    .doc("a plane is removed only when it holds at least this fraction of all "
                         "the cloud's finite points"))
         .param(ParamSpec::integer("max_planes", planes.max_planes)
                    .range(0, 1000)
-                   .doc("planes removed per frame, at most"))
-        .param(ParamSpec::numbers("axis")
-                   .size(3)
-                   .doc("when given, only planes perpendicular to this axis (normal within "
-                        "eps_angle of it) are removed, e.g. [0, 0, 1] for floors in the world "
-                        "frame"))
-        .param(ParamSpec::real("eps_angle")
-                   .unit("rad")
-                   .range(1e-6, 1.5708)
-                   .doc("with axis: largest angle between a plane's normal and the axis; 0.15 "
-                        "when axis is given alone; an error without axis"))
-        .param(ParamSpec::integer("seed", 0)
-                   .at_least(0)
-                   .doc("method fast: RANSAC seed, the same seed gives the same planes (PCL "
-                        "seeds itself)"))
-        .param(ParamSpec::integer("score_samples", static_cast<std::int64_t>(planes.score_samples))
-                   .range(3, 100000000)
-                   .doc("method fast: remaining points hypotheses are scored on"))
-        .param(ParamSpec::real("tolerance", clusters.tolerance)
-                   .unit("m")
-                   .range(1e-4, 10.0)
-                   .doc("points closer than this join one cluster"))
-        .param(ParamSpec::integer("min_points", static_cast<std::int64_t>(clusters.min_points))
-                   .at_least(1)
-                   .doc("smaller clusters are dropped"))
-        .param(ParamSpec::integer("max_points", static_cast<std::int64_t>(clusters.max_points))
-                   .at_least(1)
-                   .doc("larger clusters are dropped"))
-        .build();
+                   .doc("planes removed per frame, at most"));
+    plexus::segmenters::declare_axis_params(builder);
+    plexus::segmenters::declare_sampling_params(builder, planes, "method fast: ");
+    plexus::segmenters::declare_cluster_params(builder, clusters);
+    return builder.build();
   }
 
   void configure(const plexus::Params& p) override {
     use_pcl_ = p.string("method") == "pcl";
-    planes_.distance_threshold = p.real("distance_threshold");
-    planes_.max_iterations = static_cast<int>(p.integer("max_iterations"));
+    plexus::segmenters::read_plane_params(p, planes_);
     planes_.min_plane_fraction = p.real("min_plane_fraction");
     planes_.max_planes = static_cast<int>(p.integer("max_planes"));
-    planes_.seed = static_cast<std::uint64_t>(p.integer("seed"));
-    planes_.score_samples = static_cast<std::size_t>(p.integer("score_samples"));
-    if (p.has("axis")) {
-      const std::vector<double>& a = p.numbers("axis");
-      const Eigen::Vector3d axis(a[0], a[1], a[2]);
-      if (!axis.allFinite() || !(axis.norm() > 1e-9))
-        throw plexus::ParamError("axis", "axis must be a non-zero vector");
-      planes_.axis = axis.normalized();
-      planes_.eps_angle = p.has("eps_angle") ? p.real("eps_angle") : kDefaultEpsAngle;
-    } else if (p.has("eps_angle")) {
-      throw plexus::ParamError("eps_angle",
-                               "eps_angle needs axis: give the axis the planes' normals must "
-                               "lie near, e.g. axis: [0, 0, 1]");
-    }
-    clusters_.tolerance = p.real("tolerance");
-    clusters_.min_points = static_cast<std::size_t>(p.integer("min_points"));
-    clusters_.max_points = static_cast<std::size_t>(p.integer("max_points"));
-    if (clusters_.max_points < clusters_.min_points) {
-      std::ostringstream m;
-      m << "max_points (" << clusters_.max_points << ") is below min_points ("
-        << clusters_.min_points << "): every cluster would be dropped";
-      throw plexus::ParamError("max_points", m.str());
-    }
+    plexus::segmenters::read_cluster_params(p, clusters_);
   }
 
   void process(plexus::StageContext& ctx) override {
@@ -180,6 +128,7 @@ namespace plexus_ransac_euclidean {
 plexus::PluginManifest manifest() {
   plexus::PluginManifest m("ransac_euclidean", "0.1.0");
   m.stage<RansacEuclidean>();
+  add_global_plane(m);
   return m;
 }
 }  // namespace plexus_ransac_euclidean

@@ -1,0 +1,79 @@
+// segments_pcd_stage.cpp — the segments_pcd sink: each frame's segmentation as a binary PCD of
+// the original points with their segment label (x y z label), one file per frame, and the
+// plugin's manifest.
+#include <filesystem>
+#include <system_error>
+
+#include "plexus/plexus.hpp"
+#include "plexus/types/cloud.hpp"
+#include "plexus/types/clusters.hpp"
+#include "plexus/types/index_map.hpp"
+#include "segments_pcd.hpp"
+
+namespace {
+
+class SegmentsPcd final : public plexus::Stage {
+ public:
+  static plexus::StageContract contract() {
+    using plexus::ParamSpec;
+    return plexus::ContractBuilder("segments_pcd", plexus::StageKind::sink)
+        .doc("Writes each frame's segmentation as a binary PCD with fields x y z label over the "
+             "original points, in their order (an organized cloud keeps its width and height): "
+             "label k + 1 for the points of cluster k (clusters in their order, the first when "
+             "several hold a point), 0 for the others and for NaN points. One file per frame, "
+             "<path>/frame_000000.pcd, frame_000001.pcd, ... (the frame number: name order is "
+             "frame order), each written under a temporary name and renamed, so a file is "
+             "complete or absent; readable by pcl::io::loadPCDFile and pcd_sequence. Clusters "
+             "of a downsampled cloud need voxel_of: an original point gets the label of the "
+             "cluster holding its voxel.")
+        .input<plexus::Cloud>("cloud", "the original cloud, organized or not")
+        .input<plexus::Clusters>("clusters",
+                                 "the segmentation: indices into `cloud`, or into the "
+                                 "downsampled cloud voxel_of maps to")
+        .optional_input<plexus::IndexMap>("voxel_of",
+                                          "original point -> index in the clusters' cloud "
+                                          "(voxel_grid's voxel_of); required when the clusters "
+                                          "index a downsampled cloud")
+        .param(ParamSpec::output_path("path", "segments")
+                   .doc("folder the files go into, created when missing"))
+        .build();
+  }
+
+  void configure(const plexus::Params& p) override {
+    folder_ = p.path("path");
+    std::error_code error;
+    std::filesystem::create_directories(folder_, error);
+    if (error || !std::filesystem::is_directory(folder_))
+      throw plexus::ParamError("path", "cannot create the folder " + folder_.string() +
+                                           (error ? ": " + error.message() : ""));
+  }
+
+  void process(plexus::StageContext& ctx) override {
+    const auto cloud = ctx.input<plexus::Cloud>("cloud");
+    const auto clusters = ctx.input<plexus::Clusters>("clusters");
+    const auto voxel_of = ctx.input<plexus::IndexMap>("voxel_of");
+    plexus::sinks::segment_labels(*cloud, *clusters, voxel_of.get(), labels_);
+    writer_.write(folder_ / plexus::sinks::frame_file_name(ctx.frame()), cloud->points, labels_);
+    ctx.results().count("files");
+    ctx.results().set("path", folder_.string());
+  }
+
+  void finish(plexus::Results& results) override { results.set("path", folder_.string()); }
+
+ private:
+  std::filesystem::path folder_;
+  std::vector<std::uint32_t> labels_;  // reused from frame to frame
+  plexus::sinks::PcdWriter writer_;
+};
+
+}  // namespace
+
+namespace plexus_segments_pcd {
+plexus::PluginManifest manifest() {
+  plexus::PluginManifest m("segments_pcd", "0.1.0");
+  m.stage<SegmentsPcd>();
+  return m;
+}
+}  // namespace plexus_segments_pcd
+
+PLEXUS_PLUGIN(plexus_segments_pcd::manifest)
