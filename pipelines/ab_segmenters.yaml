@@ -54,3 +54,16 @@ stages:
     use: segments_pcd
     inputs: { cloud: source.cloud, clusters: depth_map.clusters }
     params: { path: segments/depth_map }
+
+  # Normals and region growing (organized: the source's cloud).
+  normal_region:
+    use: normal_region
+    inputs: { cloud: source.cloud }
+  eval_normal_region:
+    use: segmentation_eval
+    inputs: { clusters: normal_region.clusters, labels: source.labels }
+    params: *mosd
+  segments_normal_region:
+    use: segments_pcd
+    inputs: { cloud: source.cloud, clusters: normal_region.clusters }
+    params: { path: segments/normal_region }

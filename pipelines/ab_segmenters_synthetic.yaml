@@ -39,3 +39,11 @@ stages:
     use: segmentation_eval
     inputs: { clusters: depth_map.clusters, labels: source.labels }
     params: *synthetic
+
+  normal_region:
+    use: normal_region
+    inputs: { cloud: source.cloud }
+  eval_normal_region:
+    use: segmentation_eval
+    inputs: { clusters: normal_region.clusters, labels: source.labels }
+    params: *synthetic

@@ -26,9 +26,9 @@ const fs::path kBinary = PLEXUS_TEST_BINARY_DIR;
 const std::string kTestPlugins = (kBinary / "tests" / "plugins").string();
 const std::string kBadPlugins = (kBinary / "tests" / "bad_plugins").string();
 // Mean F1 per branch of pipelines/ab_segmenters.yaml, a little under what was measured
-// (ransac 0.812, global_plane 0.869, depth_map 0.969).
+// (ransac 0.812, global_plane 0.869, depth_map 0.969, normal_region 0.932).
 const std::map<std::string, double> kMosdFloors = {
-    {"ransac", 0.80}, {"global_plane", 0.86}, {"depth_map", 0.95}};
+    {"ransac", 0.80}, {"global_plane", 0.86}, {"depth_map", 0.95}, {"normal_region", 0.92}};
 const fs::path kFourBranches = kSource / "tests" / "e2e" / "pipelines" / "four_branches.yaml";
 
 std::string slurp(const fs::path& p) {
