@@ -34,6 +34,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Threads REQUIRED)
 # Debian's VTK (reached through PCL's io component) names MPI::MPI_C in the link interface of
 # its VTK::mpi target without finding MPI itself. Nothing here uses VTK's MPI module: an empty

@@ -1,6 +1,5 @@
 # The `plexus` executable. It finds its plugins relative to its own location
 # (<exe>/../lib/plexus/plugins), in the build tree and when installed.
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_executable(plexus_cli main.cpp commands.cpp compare.cpp describe.cpp)
 set_target_properties(plexus_cli PROPERTIES
   OUTPUT_NAME plexus

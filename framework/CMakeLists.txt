@@ -19,9 +19,9 @@ target_include_directories(plexus PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(plexus
-  PUBLIC Eigen3::Eigen Boost::headers ${PCL_COMMON_LIBRARIES} Threads::Threads
+  PUBLIC Eigen3::Eigen Boost::headers ${PCL_COMMON_LIBRARIES} Threads::Threads opencv_core
   PRIVATE Boost::filesystem yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
-target_include_directories(plexus SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
+target_include_directories(plexus SYSTEM PUBLIC ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(plexus PRIVATE
   PLEXUS_PROJECT_VERSION="${PROJECT_VERSION}"
   PLEXUS_DEFAULT_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")

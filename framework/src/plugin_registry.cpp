@@ -11,6 +11,7 @@
 #include "plexus/plugin.hpp"
 #include "plexus/types/cloud.hpp"
 #include "plexus/types/clusters.hpp"
+#include "plexus/types/images.hpp"
 #include "plexus/types/index_map.hpp"
 #include "plexus/types/labels.hpp"
 #include "plexus/types/obstacles.hpp"
@@ -68,6 +69,8 @@ PluginRegistry PluginRegistry::load(const std::vector<fs::path>& search_path) {
   builtin_type<Obstacles>(registry.port_types_,
                           "objects of point- and line-SSVs with id, state, centroid, velocity");
   builtin_type<IndexMap>(registry.port_types_, "point index map from one cloud to another");
+  builtin_type<DepthImage>(registry.port_types_, "depth image (cv::Mat) + pinhole intrinsics");
+  builtin_type<ColorImage>(registry.port_types_, "BGR colour image (cv::Mat) + intrinsics");
 
   std::set<fs::path> seen;
   std::vector<std::shared_ptr<LoadedLibrary>> loaded;
