@@ -1,0 +1,443 @@
+// depth_images.cpp — the depth_images source stage, its file readers and the plugin's manifest.
+#include "depth_images.hpp"
+
+#include <fnmatch.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <system_error>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <plexus/error.hpp>
+#include <plexus/plugin.hpp>
+#include <plexus/types/cloud.hpp>  // kWorldFrame
+#include <plexus/types/pose.hpp>
+
+namespace depth_images {
+
+namespace fs = std::filesystem;
+
+namespace {
+constexpr const char* kCameraFrame = "camera";
+// Stamps when neither a pose file nor the TUM lists give time: a 30 Hz camera.
+constexpr double kDefaultFrameRateHz = 30.0;
+constexpr double kQuaternionNormTolerance = 1e-3;
+// The TUM RGB-D benchmark's default intrinsics and depth scale (its "ROS default" camera).
+constexpr plexus::PinholeIntrinsics kTumIntrinsics{525.0, 525.0, 319.5, 239.5};
+constexpr double kTumDepthScale = 5000.0;
+constexpr double kFilesDepthScale = 1000.0;
+
+// Splits a line into whitespace-separated tokens; empty for blank and '#' lines.
+std::vector<std::string> tokens_of(const std::string& line) {
+  std::vector<std::string> out;
+  std::istringstream in(line);
+  for (std::string t; in >> t;) out.push_back(t);
+  if (!out.empty() && out.front()[0] == '#') out.clear();
+  return out;
+}
+
+double number_at(const std::string& token, const fs::path& file, std::size_t line_no) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(token, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != token.size() || !std::isfinite(v))
+    throw plexus::Error(file.string() + ":" + std::to_string(line_no) + ": '" + token +
+                        "' is not a finite number");
+  return v;
+}
+
+Eigen::Isometry3d pose_from(const std::vector<double>& v, std::size_t first, const fs::path& file,
+                            std::size_t line_no) {
+  Eigen::Quaterniond q(v[first + 6], v[first + 3], v[first + 4], v[first + 5]);  // w x y z
+  if (std::abs(q.norm() - 1.0) > kQuaternionNormTolerance)
+    throw plexus::Error(file.string() + ":" + std::to_string(line_no) + ": quaternion norm " +
+                        std::to_string(q.norm()) + " is not 1 (columns qx qy qz qw)");
+  q.normalize();
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = q.toRotationMatrix();
+  pose.translation() = Eigen::Vector3d(v[first], v[first + 1], v[first + 2]);
+  return pose;
+}
+
+struct StampedFile {
+  double stamp;
+  fs::path file;
+};
+
+// A TUM `stamp file` list (rgb.txt, depth.txt); file names are relative to the folder.
+std::vector<StampedFile> read_file_list(const fs::path& list) {
+  std::ifstream in(list);
+  if (!in) throw plexus::Error("cannot open " + list.string());
+  std::vector<StampedFile> out;
+  std::size_t line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    const auto t = tokens_of(line);
+    if (t.empty()) continue;
+    if (t.size() != 2)
+      throw plexus::Error(list.string() + ":" + std::to_string(line_no) +
+                          ": expected 'stamp file', got " + std::to_string(t.size()) + " columns");
+    const fs::path file = list.parent_path() / t[1];
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec))
+      throw plexus::Error(list.string() + ":" + std::to_string(line_no) + ": " + file.string() +
+                          " does not exist");
+    out.push_back({number_at(t[0], list, line_no), file});
+  }
+  return out;
+}
+
+// Index of the entry nearest to `stamp` among entries sorted by stamp, or -1 beyond max_dt.
+template <class T, class StampOf>
+long nearest(const std::vector<T>& sorted, double stamp, double max_dt, StampOf stamp_of) {
+  auto it = std::lower_bound(sorted.begin(), sorted.end(), stamp,
+                             [&](const T& e, double s) { return stamp_of(e) < s; });
+  long best = -1;
+  double best_dt = max_dt;
+  for (auto c : {it, it == sorted.begin() ? it : it - 1}) {
+    if (c == sorted.end()) continue;
+    const double dt = std::abs(stamp_of(*c) - stamp);
+    if (dt <= best_dt) {
+      best_dt = dt;
+      best = static_cast<long>(c - sorted.begin());
+    }
+  }
+  return best;
+}
+}  // namespace
+
+std::vector<fs::path> list_glob(const fs::path& pattern_path, const std::string& param) {
+  fs::path folder = pattern_path.parent_path();
+  const std::string pattern = pattern_path.filename().string();
+  if (folder.empty()) folder = ".";
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec))
+    throw plexus::ParamError(param, "folder '" + folder.string() + "' (of '" +
+                                        pattern_path.string() + "') does not exist");
+  std::vector<fs::path> files;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (::fnmatch(pattern.c_str(), name.c_str(), FNM_PERIOD) != 0) continue;
+    std::error_code type_ec;
+    if (fs::is_regular_file(it->path(), type_ec)) files.push_back(it->path());
+  }
+  if (ec) throw plexus::ParamError(param, "cannot list '" + folder.string() + "': " + ec.message());
+  if (files.empty())
+    throw plexus::ParamError(param, "no file matches '" + pattern_path.string() + "'");
+  std::sort(files.begin(), files.end(), [](const fs::path& a, const fs::path& b) {
+    return a.filename().string() < b.filename().string();
+  });
+  return files;
+}
+
+cv::Mat read_depth_file(const fs::path& file) {
+  cv::Mat depth = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+  if (depth.empty())
+    throw plexus::Error("cannot read depth image " + file.string() +
+                        " (missing, or not a PNG, PGM or TIFF OpenCV can decode)");
+  if (depth.channels() != 1)
+    throw plexus::Error("depth image " + file.string() + " has " +
+                        std::to_string(depth.channels()) +
+                        " channels; a depth image has one (16-bit units, or 32-bit float metres)");
+  if (depth.depth() != CV_16U && depth.depth() != CV_32F)
+    throw plexus::Error("depth image " + file.string() + " is " +
+                        (depth.depth() == CV_8U || depth.depth() == CV_8S
+                             ? std::string("8-bit")
+                             : "of OpenCV depth " + std::to_string(depth.depth())) +
+                        "; depth images must be 16-bit (units of 1/depth_scale m) or 32-bit float "
+                        "(metres) — an 8-bit file is a visualisation, not a depth map");
+  return depth;
+}
+
+cv::Mat read_color_file(const fs::path& file) {
+  cv::Mat image = cv::imread(file.string(), cv::IMREAD_COLOR);
+  if (image.empty()) throw plexus::Error("cannot read colour image " + file.string());
+  return image;
+}
+
+std::vector<StampedPose> read_poses(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw plexus::Error("cannot open pose file " + file.string());
+  std::vector<StampedPose> poses;
+  std::size_t line_no = 0, columns = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    const auto t = tokens_of(line);
+    if (t.empty()) continue;
+    if ((t.size() != 7 && t.size() != 8) || (columns != 0 && t.size() != columns))
+      throw plexus::Error(file.string() + ":" + std::to_string(line_no) + ": " +
+                          std::to_string(t.size()) +
+                          " columns; expected 'stamp tx ty tz qx qy qz qw' or 'tx ty tz qx qy qz "
+                          "qw' on every line");
+    columns = t.size();
+    std::vector<double> v;
+    for (const auto& token : t) v.push_back(number_at(token, file, line_no));
+    StampedPose p;
+    const std::size_t first = columns == 8 ? 1 : 0;
+    if (columns == 8) p.stamp = v[0];
+    p.world_from_camera = pose_from(v, first, file, line_no);
+    poses.push_back(p);
+  }
+  if (poses.empty()) throw plexus::Error("pose file " + file.string() + " holds no pose");
+  return poses;
+}
+
+TumAssociation associate_tum(const fs::path& folder, double max_dt) {
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec))
+    throw plexus::Error("TUM dataset folder " + folder.string() + " does not exist");
+  const std::vector<StampedFile> depth = read_file_list(folder / "depth.txt");
+  std::vector<StampedFile> rgb;
+  const bool has_rgb = fs::exists(folder / "rgb.txt", ec);
+  if (has_rgb) rgb = read_file_list(folder / "rgb.txt");
+  std::vector<StampedPose> truth;
+  const bool has_truth = fs::exists(folder / "groundtruth.txt", ec);
+  if (has_truth) {
+    truth = read_poses(folder / "groundtruth.txt");
+    if (!truth.front().stamp)
+      throw plexus::Error((folder / "groundtruth.txt").string() +
+                          " has no stamps; TUM lines are 'stamp tx ty tz qx qy qz qw'");
+  }
+  if (depth.empty()) throw plexus::Error((folder / "depth.txt").string() + " lists no image");
+  auto by_stamp = [](const StampedFile& a, const StampedFile& b) { return a.stamp < b.stamp; };
+  std::stable_sort(rgb.begin(), rgb.end(), by_stamp);
+  std::stable_sort(truth.begin(), truth.end(),
+                   [](const StampedPose& a, const StampedPose& b) { return *a.stamp < *b.stamp; });
+
+  TumAssociation out;
+  for (const StampedFile& d : depth) {
+    TumFrame frame;
+    frame.stamp = d.stamp;
+    frame.depth = d.file;
+    if (has_rgb) {
+      const long i = nearest(rgb, d.stamp, max_dt, [](const StampedFile& e) { return e.stamp; });
+      if (i < 0) {
+        ++out.skipped;
+        continue;
+      }
+      frame.color = rgb[static_cast<std::size_t>(i)].file;
+    }
+    if (has_truth) {
+      const long i = nearest(truth, d.stamp, max_dt, [](const StampedPose& e) { return *e.stamp; });
+      if (i < 0) {
+        ++out.skipped;
+        continue;
+      }
+      frame.pose = truth[static_cast<std::size_t>(i)].world_from_camera;
+    }
+    out.frames.push_back(frame);
+  }
+  if (out.frames.empty())
+    throw plexus::Error(
+        "no depth frame of " + (folder / "depth.txt").string() +
+        " has an rgb and groundtruth entry within max_dt = " + std::to_string(max_dt) + " s");
+  return out;
+}
+
+plexus::StageContract DepthImages::contract() {
+  using plexus::ParamSpec;
+  return plexus::ContractBuilder("depth_images", plexus::StageKind::source)
+      .doc(
+          "Replays depth images (16-bit PNG, PGM or TIFF), with optional colour images and "
+          "world-from-camera poses, from file globs (layout: files) or a TUM RGB-D dataset "
+          "folder (layout: tum, depth frames associated with the nearest rgb and groundtruth "
+          "entries).")
+      .output<plexus::DepthImage>(
+          "depth", "the depth image, its intrinsics and depth_scale; frame \"camera\"")
+      .output<plexus::ColorImage>("color",
+                                  "BGR image of the same frame; only with `color` or a TUM rgb.txt")
+      .output<plexus::Pose>("pose", "world from camera; only with `poses` or a TUM groundtruth.txt")
+      .param(ParamSpec::choice("layout", "files", {"files", "tum"})
+                 .doc("files: globs `depth` (and `color`), optional `poses`; tum: the dataset "
+                      "folder `path`"))
+      .param(ParamSpec::input_path("depth").doc("layout files: depth images, a glob on the file "
+                                                "name part (e.g. depth/*.png), name order"))
+      .param(ParamSpec::input_path("color").doc(
+          "layout files: colour images, a glob; as many as depth images, paired in name order"))
+      .param(ParamSpec::input_path("poses").doc(
+          "layout files: one pose per depth image, in order: 'stamp tx ty tz qx qy qz qw' (TUM) "
+          "or the 7 columns without stamp; world from camera"))
+      .param(ParamSpec::input_path("path").doc(
+          "layout tum: the folder holding depth.txt, rgb.txt and groundtruth.txt"))
+      .param(ParamSpec::real("fx").unit("px").at_least(1e-6).doc(
+          "focal length; required with layout files (tum default 525)"))
+      .param(ParamSpec::real("fy").unit("px").at_least(1e-6).doc(
+          "focal length; required with layout files (tum default 525)"))
+      .param(ParamSpec::real("cx").unit("px").doc(
+          "principal point; required with layout files (tum default 319.5)"))
+      .param(ParamSpec::real("cy").unit("px").doc(
+          "principal point; required with layout files (tum default 239.5)"))
+      .param(ParamSpec::real("depth_scale")
+                 .at_least(1e-6)
+                 .doc("depth units per metre of 16-bit images; default 1000 (files), 5000 (tum)"))
+      .param(
+          ParamSpec::real("max_dt", 0.02)
+              .unit("s")
+              .at_least(0.0)
+              .doc(
+                  "layout tum: largest stamp difference of an associated rgb or groundtruth entry"))
+      .param(ParamSpec::boolean("loop", false).doc("start again after the last frame"))
+      .build();
+}
+
+void DepthImages::configure(const plexus::Params& params) {
+  const bool tum = params.string("layout") == "tum";
+  tum_ = tum;
+  frames_.clear();
+  skipped_ = 0;
+  const char* files_only[] = {"depth", "color", "poses"};
+  if (tum) {
+    for (const char* name : files_only)
+      if (params.has(name))
+        throw plexus::ParamError(
+            name, std::string("layout: tum reads the dataset folder `path`; `") + name +
+                      "` belongs to layout: files");
+    if (!params.has("path"))
+      throw plexus::ParamError("path", "layout: tum needs `path`, the dataset folder");
+    TumAssociation a;
+    try {
+      a = associate_tum(params.path("path"), params.real("max_dt"));
+    } catch (const plexus::Error& e) {
+      throw plexus::ParamError("path", e.what());
+    }
+    skipped_ = a.skipped;
+    for (const TumFrame& f : a.frames) frames_.push_back({f.stamp, f.depth, f.color, f.pose});
+  } else {
+    if (params.has("path"))
+      throw plexus::ParamError(
+          "path", "`path` is the dataset folder of layout: tum; layout: files takes `depth`");
+    if (!params.has("depth"))
+      throw plexus::ParamError("depth", "layout: files needs `depth`, a glob of depth images");
+    for (const char* name : {"fx", "fy", "cx", "cy"})
+      if (!params.has(name))
+        throw plexus::ParamError(
+            name, std::string("layout: files needs the intrinsics fx, fy, cx, cy; `") + name +
+                      "` is missing");
+    const auto depth = list_glob(params.path("depth"), "depth");
+    std::vector<fs::path> color;
+    if (params.has("color")) {
+      color = list_glob(params.path("color"), "color");
+      if (color.size() != depth.size())
+        throw plexus::ParamError("color", "matches " + std::to_string(color.size()) +
+                                              " colour images but `depth` matches " +
+                                              std::to_string(depth.size()) +
+                                              " (one per depth image)");
+    }
+    std::vector<StampedPose> poses;
+    if (params.has("poses")) {
+      try {
+        poses = read_poses(params.path("poses"));
+      } catch (const plexus::Error& e) {
+        throw plexus::ParamError("poses", e.what());
+      }
+      if (poses.size() < depth.size())
+        throw plexus::ParamError(
+            "poses", params.path("poses").string() + " has " + std::to_string(poses.size()) +
+                         " poses but `depth` matches " + std::to_string(depth.size()) +
+                         " images (one per image, in order)");
+    }
+    for (std::size_t i = 0; i < depth.size(); ++i) {
+      Frame f;
+      f.depth = depth[i];
+      f.stamp = static_cast<double>(i) / kDefaultFrameRateHz;
+      if (!color.empty()) f.color = color[i];
+      if (!poses.empty()) {
+        f.pose = poses[i].world_from_camera;
+        if (poses[i].stamp) f.stamp = *poses[i].stamp;
+      }
+      frames_.push_back(f);
+    }
+  }
+  if (tum) {
+    intrinsics_ = kTumIntrinsics;
+    depth_scale_ = kTumDepthScale;
+  } else {
+    depth_scale_ = kFilesDepthScale;
+  }
+  if (params.has("fx")) intrinsics_.fx = params.real("fx");
+  if (params.has("fy")) intrinsics_.fy = params.real("fy");
+  if (params.has("cx")) intrinsics_.cx = params.real("cx");
+  if (params.has("cy")) intrinsics_.cy = params.real("cy");
+  if (params.has("depth_scale")) depth_scale_ = params.real("depth_scale");
+  loop_ = params.boolean("loop");
+  // Checked here so a wrong file type is reported before the run, not at its first frame.
+  try {
+    read_depth_file(frames_.front().depth);
+  } catch (const plexus::Error& e) {
+    throw plexus::ParamError(tum ? "path" : "depth", e.what());
+  }
+  const double span = frames_.back().stamp - frames_.front().stamp;
+  lap_stamp_shift_ = span + (frames_.size() > 1 ? span / static_cast<double>(frames_.size() - 1)
+                                                : 1.0 / kDefaultFrameRateHz);
+  next_frame_ = 0;
+  lap_ = 0;
+}
+
+void DepthImages::process(plexus::StageContext& ctx) {
+  if (next_frame_ == frames_.size()) {
+    if (!loop_) {
+      ctx.end_of_stream();
+      return;
+    }
+    next_frame_ = 0;
+    ++lap_;
+  }
+  // Advance first: with on_error: skip_frame, a broken file is skipped, not read forever.
+  const Frame& frame = frames_[next_frame_++];
+  const double stamp = frame.stamp + static_cast<double>(lap_) * lap_stamp_shift_;
+
+  plexus::DepthImage depth;
+  depth.depth = read_depth_file(frame.depth);
+  depth.depth_scale = depth_scale_;
+  depth.intrinsics = intrinsics_;
+  depth.frame_id = kCameraFrame;
+  depth.stamp = stamp;
+  if (frame.color) {
+    plexus::ColorImage color;
+    color.image = read_color_file(*frame.color);
+    if (color.image.size() != depth.depth.size())
+      throw plexus::Error(
+          "colour image " + frame.color->string() + " is " + std::to_string(color.image.cols) +
+          "x" + std::to_string(color.image.rows) + " but depth image " + frame.depth.string() +
+          " is " + std::to_string(depth.depth.cols) + "x" + std::to_string(depth.depth.rows));
+    color.intrinsics = intrinsics_;
+    color.frame_id = kCameraFrame;
+    color.stamp = stamp;
+    ctx.output("color", std::move(color));
+  }
+  ctx.output("depth", std::move(depth));
+  if (frame.pose) {
+    plexus::Pose pose;
+    pose.world_from_sensor = *frame.pose;
+    pose.frame_id = plexus::kWorldFrame;
+    pose.sensor_frame_id = kCameraFrame;
+    pose.stamp = stamp;
+    ctx.output("pose", std::move(pose));
+  }
+  ctx.results().count("frames");
+}
+
+void DepthImages::finish(plexus::Results& results) {
+  results.set("frames_available", static_cast<double>(frames_.size()));
+  if (tum_) results.set("frames_skipped_unmatched", static_cast<double>(skipped_));
+}
+
+}  // namespace depth_images
+
+namespace plexus_depth_images {
+plexus::PluginManifest manifest() {
+  plexus::PluginManifest m("depth_images", "0.1.0");
+  m.stage<depth_images::DepthImages>();
+  return m;
+}
+}  // namespace plexus_depth_images
+
+PLEXUS_PLUGIN(plexus_depth_images::manifest)
