@@ -1,0 +1,62 @@
+// cloud_pcd_stage.cpp — the cloud_pcd sink: each frame's cloud as a binary PCD (x y z), one
+// file per frame, and the plugin's manifest.
+#include <filesystem>
+#include <system_error>
+
+#include "cloud_pcd.hpp"
+#include "plexus/plexus.hpp"
+#include "plexus/types/cloud.hpp"
+
+namespace {
+
+class CloudPcd final : public plexus::Stage {
+ public:
+  static plexus::StageContract contract() {
+    using plexus::ParamSpec;
+    return plexus::ContractBuilder("cloud_pcd", plexus::StageKind::sink)
+        .doc("Writes each frame's cloud, in whatever frame it is (camera or world), as a binary "
+             "PCD with fields x y z: all points in order, NaN kept, an organized cloud keeps its "
+             "width and height. One file per frame, <path>/frame_000000.pcd, frame_000001.pcd, "
+             "... (the frame number: name order is frame order), each written under a "
+             "temporary name and renamed, so a file is complete or absent; readable by "
+             "pcl::io::loadPCDFile and pcd_sequence.")
+        .input<plexus::Cloud>("cloud", "the cloud to record, organized or not")
+        .param(ParamSpec::output_path("path", "clouds")
+                   .doc("folder the files go into, created when missing"))
+        .build();
+  }
+
+  void configure(const plexus::Params& p) override {
+    folder_ = p.path("path");
+    std::error_code error;
+    std::filesystem::create_directories(folder_, error);
+    if (error || !std::filesystem::is_directory(folder_))
+      throw plexus::ParamError("path", "cannot create the folder " + folder_.string() +
+                                           (error ? ": " + error.message() : ""));
+  }
+
+  void process(plexus::StageContext& ctx) override {
+    const auto cloud = ctx.input<plexus::Cloud>("cloud");
+    writer_.write(folder_ / plexus::cloud_pcd::frame_file_name(ctx.frame()), cloud->points);
+    ctx.results().count("files");
+    ctx.results().set("path", folder_.string());
+  }
+
+  void finish(plexus::Results& results) override { results.set("path", folder_.string()); }
+
+ private:
+  std::filesystem::path folder_;
+  plexus::cloud_pcd::PcdWriter writer_;
+};
+
+}  // namespace
+
+namespace plexus_cloud_pcd {
+plexus::PluginManifest manifest() {
+  plexus::PluginManifest m("cloud_pcd", "0.1.0");
+  m.stage<CloudPcd>();
+  return m;
+}
+}  // namespace plexus_cloud_pcd
+
+PLEXUS_PLUGIN(plexus_cloud_pcd::manifest)

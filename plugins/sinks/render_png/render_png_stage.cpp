@@ -1,0 +1,108 @@
+// render_png_stage.cpp — the render_png sink: every `every`-th frame as a PNG (camera view
+// with the SSVs projected, and a top view of the world), and the plugin's manifest.
+#include <filesystem>
+#include <system_error>
+
+#include "plexus/plexus.hpp"
+#include "plexus/types/cloud.hpp"
+#include "plexus/types/clusters.hpp"
+#include "plexus/types/images.hpp"
+#include "plexus/types/obstacles.hpp"
+#include "plexus/types/pose.hpp"
+#include "render_png.hpp"
+
+namespace {
+
+class RenderPng final : public plexus::Stage {
+ public:
+  static plexus::StageContract contract() {
+    using plexus::ParamSpec;
+    return plexus::ContractBuilder("render_png", plexus::StageKind::sink)
+        .doc("Draws every `every`-th frame as a PNG of two panels side by side (headless). "
+             "Left, the camera view: the colour image, else the depth image in false colour, "
+             "else the organized camera-frame cloud's z in false colour (near red, far blue, "
+             "black where nothing was measured), else black; the obstacles' SSVs are projected "
+             "onto it with the intrinsics (the images', else fx fy cx cy) and outlined in their "
+             "id's colour with the id written beside them. Right, a top view of the world, "
+             "world x up and y to the left, `extent` m around the camera each way with a 0.5 m "
+             "grid: the camera (a triangle pointing along its heading, and its field of view), "
+             "the clusters' points (subsampled), and the SSVs in their id's colour, filled for "
+             "real obstacles and dashed and lighter for phantoms. One file per drawn frame, "
+             "<path>/frame_000000.png, ... (the frame number: name order is frame order), "
+             "written under a temporary name and renamed.")
+        .input<plexus::Obstacles>("obstacles", "the obstacles, world frame")
+        .input<plexus::Pose>("pose", "the camera's pose in the world")
+        .optional_input<plexus::DepthImage>("depth", "left-panel background, in false colour")
+        .optional_input<plexus::ColorImage>("color", "left-panel background (preferred)")
+        .optional_input<plexus::Cloud>(
+            "cloud", "camera-frame organized cloud: left-panel background when no image")
+        .optional_input<plexus::Clusters>("clusters", "world-frame clusters for the top view")
+        .param(ParamSpec::output_path("path", "pictures")
+                   .doc("folder the pictures go into, created when missing"))
+        .param(ParamSpec::integer("every", 1).at_least(1).doc("draw frames 0, every, 2 every, ..."))
+        .param(ParamSpec::real("extent", 3.0).unit("m").at_least(0.1)
+                   .doc("top view: metres around the camera each way"))
+        .param(ParamSpec::real("fx", 525).unit("px").at_least(1e-6)
+                   .doc("focal length when no image gives the intrinsics"))
+        .param(ParamSpec::real("fy", 525).unit("px").at_least(1e-6)
+                   .doc("focal length when no image gives the intrinsics"))
+        .param(ParamSpec::real("cx", 319.5).unit("px").at_least(0)
+                   .doc("principal point when no image gives the intrinsics; the blank left "
+                        "panel is 2 (cx + 0.5) wide"))
+        .param(ParamSpec::real("cy", 239.5).unit("px").at_least(0)
+                   .doc("principal point when no image gives the intrinsics; the blank left "
+                        "panel is 2 (cy + 0.5) high"))
+        .build();
+  }
+
+  void configure(const plexus::Params& p) override {
+    folder_ = p.path("path");
+    every_ = p.integer("every");
+    options_.extent = p.real("extent");
+    options_.intrinsics = {p.real("fx"), p.real("fy"), p.real("cx"), p.real("cy")};
+    std::error_code error;
+    std::filesystem::create_directories(folder_, error);
+    if (error || !std::filesystem::is_directory(folder_))
+      throw plexus::ParamError("path", "cannot create the folder " + folder_.string() +
+                                           (error ? ": " + error.message() : ""));
+  }
+
+  void process(plexus::StageContext& ctx) override {
+    if (ctx.frame() % every_ != 0) return;
+    const auto obstacles = ctx.input<plexus::Obstacles>("obstacles");
+    const auto pose = ctx.input<plexus::Pose>("pose");
+    const auto depth = ctx.input<plexus::DepthImage>("depth");
+    const auto color = ctx.input<plexus::ColorImage>("color");
+    const auto cloud = ctx.input<plexus::Cloud>("cloud");
+    const auto clusters = ctx.input<plexus::Clusters>("clusters");
+    plexus::render_png::Scene scene{*obstacles, *pose};
+    scene.depth = depth.get();
+    scene.color = color.get();
+    scene.cloud = cloud.get();
+    scene.clusters = clusters.get();
+    options_.frame = ctx.frame();
+    plexus::render_png::write_png(folder_ / plexus::render_png::frame_file_name(ctx.frame()),
+                                  plexus::render_png::render(scene, options_));
+    ctx.results().count("pictures");
+    ctx.results().set("path", folder_.string());
+  }
+
+  void finish(plexus::Results& results) override { results.set("path", folder_.string()); }
+
+ private:
+  std::filesystem::path folder_;
+  std::int64_t every_ = 1;
+  plexus::render_png::Options options_;
+};
+
+}  // namespace
+
+namespace plexus_render_png {
+plexus::PluginManifest manifest() {
+  plexus::PluginManifest m("render_png", "0.1.0");
+  m.stage<RenderPng>();
+  return m;
+}
+}  // namespace plexus_render_png
+
+PLEXUS_PLUGIN(plexus_render_png::manifest)

@@ -1,0 +1,192 @@
+// render_png_test.cpp — a hand-made scene (a point-SSV and a line-SSV in front of a camera at
+// a known pose): picture size, the SSVs' colours where they must be in both panels, phantoms
+// not filled, `every`, file names in frame order, frame errors.
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <unistd.h>
+
+#include "plexus/error.hpp"
+#include "plexus/testing/gtest.hpp"
+#include "plexus/types/cloud.hpp"
+#include "plexus/types/images.hpp"
+#include "plexus/types/obstacles.hpp"
+#include "plexus/types/pose.hpp"
+#include "render_png.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using plexus::testing::StageHarness;
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("render_png_test_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::vector<std::string> names_in(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// The camera 1 m above the world origin, looking along world x (optical z = world x,
+// optical x = world -y, optical y = world -z).
+plexus::Pose camera_pose() {
+  plexus::Pose pose;
+  Eigen::Matrix3d r;
+  r.col(0) = Eigen::Vector3d(0, -1, 0);
+  r.col(1) = Eigen::Vector3d(0, 0, -1);
+  r.col(2) = Eigen::Vector3d(1, 0, 0);
+  pose.world_from_sensor.linear() = r;
+  pose.world_from_sensor.translation() = Eigen::Vector3d(0, 0, 1);
+  pose.sensor_frame_id = "camera";
+  return pose;
+}
+
+// Id 3: a point-SSV 2 m ahead, 0.5 m to the left, at camera height. Id 4: a line-SSV 1.5 m
+// ahead, from 0.5 to 1 m to the right.
+plexus::Obstacles scene_obstacles(plexus::ObstacleState state) {
+  plexus::Obstacles obstacles;
+  plexus::Obstacle point;
+  point.id = 3;
+  point.state = state;
+  point.centroid = Eigen::Vector3d(2, 0.5, 1);
+  point.point_ssvs.push_back({point.centroid, 0.1});
+  plexus::Obstacle line;
+  line.id = 4;
+  line.state = state;
+  line.centroid = Eigen::Vector3d(1.5, -0.75, 1);
+  line.line_ssvs.push_back({Eigen::Vector3d(1.5, -0.5, 1), Eigen::Vector3d(1.5, -1.0, 1), 0.05});
+  obstacles.objects = {point, line};
+  return obstacles;
+}
+
+plexus::DepthImage flat_depth() {
+  plexus::DepthImage depth;
+  depth.depth = cv::Mat(480, 640, CV_16UC1, cv::Scalar(2000));
+  depth.depth_scale = 1000;
+  depth.intrinsics = {525, 525, 319.5, 239.5};
+  return depth;
+}
+
+cv::Vec3b bgr(const cv::Scalar& c) {
+  return cv::Vec3b(static_cast<std::uint8_t>(c[0]), static_cast<std::uint8_t>(c[1]),
+                   static_cast<std::uint8_t>(c[2]));
+}
+
+TEST(RenderPng, DrawsTheSsvsWhereTheyAreInBothPanels) {
+  const fs::path dir = scratch("scene");
+  StageHarness sink("render_png", "{path: out}", dir);
+  sink.set_input("obstacles", scene_obstacles(plexus::ObstacleState::real));
+  sink.set_input("pose", camera_pose());
+  sink.set_input("depth", flat_depth());
+  sink.run();
+  sink.finish();
+  EXPECT_EQ(sink.results().counters().at("pictures"), 1);
+  EXPECT_EQ(std::get<std::string>(sink.results().summaries().at("path")), (dir / "out").string());
+  ASSERT_EQ(names_in(dir / "out"), std::vector<std::string>{"frame_000000.png"})
+      << "and no temporary file left";
+
+  const cv::Mat picture = cv::imread((dir / "out" / "frame_000000.png").string());
+  ASSERT_FALSE(picture.empty());
+  EXPECT_EQ(picture.cols, 640 + 480) << "the depth image, then a square top view";
+  EXPECT_EQ(picture.rows, 480);
+
+  const cv::Vec3b colour3 = bgr(plexus::render_png::id_colour(3));
+  const cv::Vec3b colour4 = bgr(plexus::render_png::id_colour(4));
+  EXPECT_NE(colour3, colour4);
+  // Left: id 3 at camera (-0.5, 0, 2) -> u = 525 * -0.5 / 2 + 319.5 = 188.25, v = 239.5.
+  EXPECT_EQ(picture.at<cv::Vec3b>(240, 188), colour3);
+  // Top view (80 px/m, camera at its centre 240, 240): id 3 at world (2, 0.5) -> column
+  // 240 - 0.5 * 80 = 200, row 240 - 2 * 80 = 80; id 4's middle (1.5, -0.75) -> 300, 120.
+  EXPECT_EQ(picture.at<cv::Vec3b>(80, 640 + 200), colour3);
+  EXPECT_EQ(picture.at<cv::Vec3b>(120, 640 + 300), colour4);
+  // Left: id 4's outline, from u = 494.5 (1.5 m ahead, 0.5 m right) to the image's edge.
+  int near4 = 0;
+  for (int v = 200; v < 280; ++v)
+    for (int u = 470; u < 640; ++u)
+      if (cv::norm(picture.at<cv::Vec3b>(v, u), colour4, cv::NORM_L1) < 30) ++near4;
+  EXPECT_GT(near4, 50);
+  fs::remove_all(dir);
+}
+
+TEST(RenderPng, PhantomsAreNotFilled) {
+  const fs::path dir = scratch("phantom");
+  StageHarness sink("render_png", "{path: out}", dir);
+  sink.set_input("obstacles", scene_obstacles(plexus::ObstacleState::phantom));
+  sink.set_input("pose", camera_pose());
+  sink.run();
+  const cv::Mat picture = cv::imread((dir / "out" / "frame_000000.png").string());
+  ASSERT_FALSE(picture.empty());
+  EXPECT_EQ(picture.cols, 640 + 480) << "no image: the left panel from cx, cy";
+  EXPECT_NE(picture.at<cv::Vec3b>(80, 640 + 200), bgr(plexus::render_png::id_colour(3)));
+  fs::remove_all(dir);
+}
+
+TEST(RenderPng, DrawsEveryThirdFrameInNameOrder) {
+  const fs::path dir = scratch("every");
+  StageHarness sink("render_png", "{every: 3}", dir);
+  for (int frame = 0; frame < 8; ++frame) {
+    sink.set_input("obstacles", scene_obstacles(plexus::ObstacleState::real));
+    sink.set_input("pose", camera_pose());
+    sink.run();
+  }
+  sink.finish();
+  EXPECT_EQ(sink.results().counters().at("pictures"), 3);
+  EXPECT_EQ(names_in(dir / "pictures"),
+            (std::vector<std::string>{"frame_000000.png", "frame_000003.png", "frame_000006.png"}))
+      << "the default folder is `pictures`";
+  fs::remove_all(dir);
+}
+
+TEST(RenderPng, AnOrganizedCloudIsTheBackgroundWhenNoImageIs) {
+  const fs::path dir = scratch("cloud");
+  auto cloud = std::make_shared<plexus::Cloud>();
+  cloud->points = pcl::PointCloud<pcl::PointXYZ>(320, 240);
+  for (auto& p : cloud->points) p = pcl::PointXYZ(0, 0, 2);
+  cloud->points[0].z = 4;  // the far corner: the other end of the false-colour scale
+  cloud->frame_id = "camera";
+  StageHarness sink("render_png", "{path: out, fx: 262.5, fy: 262.5, cx: 159.5, cy: 119.5}", dir);
+  sink.set_input("obstacles", scene_obstacles(plexus::ObstacleState::real));
+  sink.set_input("pose", camera_pose());
+  sink.set_input<plexus::Cloud>("cloud", cloud);
+  sink.run();
+  const cv::Mat picture = cv::imread((dir / "out" / "frame_000000.png").string());
+  ASSERT_FALSE(picture.empty());
+  EXPECT_EQ(picture.cols, 320 + 240);
+  EXPECT_EQ(picture.rows, 240);
+  EXPECT_NE(picture.at<cv::Vec3b>(200, 10), picture.at<cv::Vec3b>(0, 0))
+      << "near and far in different false colours";
+  // id 3 at u = 262.5 * -0.5 / 2 + 159.5 = 93.9, v = 119.5.
+  EXPECT_EQ(picture.at<cv::Vec3b>(120, 94), bgr(plexus::render_png::id_colour(3)));
+
+  auto flat = std::make_shared<plexus::Cloud>(*cloud);
+  flat->points.width = static_cast<std::uint32_t>(flat->points.size());
+  flat->points.height = 1;
+  sink.set_input("obstacles", scene_obstacles(plexus::ObstacleState::real));
+  sink.set_input("pose", camera_pose());
+  sink.set_input<plexus::Cloud>("cloud", flat);
+  EXPECT_THROW(sink.run(), plexus::Error) << "an unorganized cloud has no picture";
+  fs::remove_all(dir);
+}
+
+TEST(RenderPng, ObstaclesOutsideTheWorldFrameAreAnError) {
+  const fs::path dir = scratch("frame");
+  StageHarness sink("render_png", "{}", dir);
+  plexus::Obstacles obstacles = scene_obstacles(plexus::ObstacleState::real);
+  obstacles.frame_id = "camera";
+  sink.set_input("obstacles", obstacles);
+  sink.set_input("pose", camera_pose());
+  EXPECT_THROW(sink.run(), plexus::Error);
+  fs::remove_all(dir);
+}
+
+}  // namespace
