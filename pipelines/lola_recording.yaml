@@ -15,3 +15,7 @@ stages:
     params: { min: [-1.0, -1.0, -0.5], max: [0.6, 1.0, 0.5], negative: true }
   voxel:
     inputs: { cloud: feet.cloud }
+  pictures:                                    # what the pipeline saw, every 10th frame
+    use: render_png
+    inputs: { obstacles: tracker.real, pose: source.pose, cloud: source.cloud, clusters: segmenter.clusters }
+    params: { path: pictures, every: 10 }
