@@ -14,7 +14,8 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-# Never -march=native: Debian's PCL is built without it, and mixing Eigen alignments crashes
+# Never target the build machine (no -march flags): Debian's PCL is built for generic x86-64,
+# and mixing Eigen alignments crashes
 # inside PCL (VoxelGrid, SACSegmentation).
 add_compile_options(-Wall -Wextra -Wpedantic)
 

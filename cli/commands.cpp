@@ -16,6 +16,7 @@
 
 #include "args.hpp"
 #include "describe.hpp"
+#include "plexus/atomic_file.hpp"
 #include "plexus/executor.hpp"
 #include "plexus/pipeline.hpp"
 #include "plexus/run_report.hpp"
@@ -114,13 +115,7 @@ std::string versions_json(const PluginRegistry& registry, const ValidatedPipelin
 }  // namespace
 
 void write_file(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out.flush()) throw Error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);  // whole or not at all
+  write_file_atomically(path, text.data(), text.size(), "plexus");
 }
 
 PluginRegistry load_registry(const GlobalOptions& global) {

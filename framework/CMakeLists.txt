@@ -1,5 +1,6 @@
 # libplexus: the types, the stage API, plugin loading, pipeline files, the executor.
 add_library(plexus SHARED
+  src/atomic_file.cpp
   src/contract.cpp
   src/params.cpp
   src/results.cpp

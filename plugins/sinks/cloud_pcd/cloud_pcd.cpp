@@ -1,12 +1,10 @@
 // cloud_pcd.cpp — the binary x y z PCD writer (cloud_pcd.hpp).
 #include "cloud_pcd.hpp"
 
-#include <cerrno>
-#include <cstdio>
 #include <cstring>
 #include <sstream>
-#include <system_error>
 
+#include "plexus/atomic_file.hpp"
 #include "plexus/error.hpp"
 
 namespace plexus::cloud_pcd {
@@ -39,27 +37,7 @@ void PcdWriter::write(const std::filesystem::path& file,
     std::memcpy(out + 8, &p.z, 4);
   }
 
-  const std::filesystem::path temporary =
-      file.parent_path() / ("." + file.filename().string() + ".tmp");
-  std::FILE* f = std::fopen(temporary.c_str(), "wb");
-  if (f == nullptr)
-    throw plexus::Error("cloud_pcd: cannot create " + temporary.string() + ": " +
-                        std::strerror(errno));
-  const bool written = std::fwrite(buffer_.data(), 1, buffer_.size(), f) == buffer_.size();
-  const int write_errno = errno;
-  const bool closed = std::fclose(f) == 0;
-  if (!written || !closed) {
-    std::remove(temporary.c_str());
-    throw plexus::Error("cloud_pcd: cannot write " + temporary.string() + ": " +
-                        std::strerror(written ? errno : write_errno));
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, file, error);
-  if (error) {
-    std::remove(temporary.c_str());
-    throw plexus::Error("cloud_pcd: cannot rename " + temporary.string() + " to " +
-                        file.string() + ": " + error.message());
-  }
+  plexus::write_file_atomically(file, buffer_.data(), buffer_.size(), "cloud_pcd");
 }
 
 }  // namespace plexus::cloud_pcd

@@ -1,12 +1,11 @@
 // segments_pcd.cpp — per-point segment labels and the binary PCD writer (segments_pcd.hpp).
 #include "segments_pcd.hpp"
 
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <sstream>
 
+#include "plexus/atomic_file.hpp"
 #include "plexus/error.hpp"
 
 namespace plexus::sinks {
@@ -120,27 +119,7 @@ void PcdWriter::write(const std::filesystem::path& file,
     std::memcpy(out + 12, &labels[i], 4);
   }
 
-  const std::filesystem::path temporary =
-      file.parent_path() / ("." + file.filename().string() + ".tmp");
-  std::FILE* f = std::fopen(temporary.c_str(), "wb");
-  if (f == nullptr)
-    throw plexus::Error("segments_pcd: cannot create " + temporary.string() + ": " +
-                        std::strerror(errno));
-  const bool written = std::fwrite(buffer_.data(), 1, buffer_.size(), f) == buffer_.size();
-  const int write_errno = errno;
-  const bool closed = std::fclose(f) == 0;
-  if (!written || !closed) {
-    std::remove(temporary.c_str());
-    throw plexus::Error("segments_pcd: cannot write " + temporary.string() + ": " +
-                        std::strerror(written ? errno : write_errno));
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, file, error);
-  if (error) {
-    std::remove(temporary.c_str());
-    throw plexus::Error("segments_pcd: cannot rename " + temporary.string() + " to " +
-                        file.string() + ": " + error.message());
-  }
+  plexus::write_file_atomically(file, buffer_.data(), buffer_.size(), "segments_pcd");
 }
 
 }  // namespace plexus::sinks
