@@ -100,7 +100,8 @@ TEST(Validation, PortErrors) {
   EXPECT_NE(t.find("p.yaml:6:42: error: stage 'c' (accumulate): input 'value' comes from stage "
                    "'nobody', which the pipeline does not have"),
             std::string::npos) << t;
-  EXPECT_NE(t.find("stage 'd' (add): required input 'a' (TestValue) is not connected"),
+  EXPECT_NE(t.find("p.yaml:7:26: error: stage 'd' (add): required input 'a' (TestValue) is not "
+                   "connected"),
             std::string::npos) << t;
   EXPECT_EQ(c.diagnostics.items().size(), 5u) << t;
 }
@@ -114,6 +115,11 @@ TEST(Validation, CyclesAreNamedStageByStage) {
                  "  sink: { use: text_sink, inputs: { value: z.sum } }\n");
   ASSERT_EQ(c.diagnostics.items().size(), 1u) << c.diagnostics.text();
   const std::string m = c.diagnostics.items()[0].message;
+  // Located at the key of a stage on the cycle (lines 4-6, column 3).
+  const auto& where = c.diagnostics.items()[0].where;
+  EXPECT_GE(where.line, 4);
+  EXPECT_LE(where.line, 6);
+  EXPECT_EQ(where.column, 3);
   EXPECT_NE(m.find("the stages form a cycle:"), std::string::npos) << m;
   for (const char* id : {"x", "y", "z"}) EXPECT_NE(m.find(id), std::string::npos) << m;
   EXPECT_EQ(m.find("sink"), std::string::npos) << m;
