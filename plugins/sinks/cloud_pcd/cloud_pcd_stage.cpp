@@ -1,9 +1,8 @@
 // cloud_pcd_stage.cpp — the cloud_pcd sink: each frame's cloud as a binary PCD (x y z), one
 // file per frame, and the plugin's manifest.
 #include <filesystem>
-#include <system_error>
 
-#include "cloud_pcd.hpp"
+#include "plexus/frame_files.hpp"
 #include "plexus/plexus.hpp"
 #include "plexus/types/cloud.hpp"
 
@@ -28,16 +27,13 @@ class CloudPcd final : public plexus::Stage {
 
   void configure(const plexus::Params& p) override {
     folder_ = p.path("path");
-    std::error_code error;
-    std::filesystem::create_directories(folder_, error);
-    if (error || !std::filesystem::is_directory(folder_))
-      throw plexus::ParamError("path", "cannot create the folder " + folder_.string() +
-                                           (error ? ": " + error.message() : ""));
+    plexus::create_output_folder(folder_, "path");
   }
 
   void process(plexus::StageContext& ctx) override {
     const auto cloud = ctx.input<plexus::Cloud>("cloud");
-    writer_.write(folder_ / plexus::cloud_pcd::frame_file_name(ctx.frame()), cloud->points);
+    writer_.write(folder_ / plexus::frame_file_name(ctx.frame(), "pcd"), cloud->points, nullptr,
+                  "cloud_pcd");
     ctx.results().count("files");
     ctx.results().set("path", folder_.string());
   }
@@ -46,7 +42,7 @@ class CloudPcd final : public plexus::Stage {
 
  private:
   std::filesystem::path folder_;
-  plexus::cloud_pcd::PcdWriter writer_;
+  plexus::BinaryPcdWriter writer_;
 };
 
 }  // namespace

@@ -359,12 +359,6 @@ cv::Mat render(const Scene& scene, const Options& options) {
   return picture;
 }
 
-std::string frame_file_name(std::int64_t frame) {
-  char name[32];
-  std::snprintf(name, sizeof name, "frame_%06lld.png", static_cast<long long>(frame));
-  return name;
-}
-
 void write_png(const std::filesystem::path& file, const cv::Mat& picture) {
   // The temporary name ends in .png: imwrite picks the format by the extension.
   const std::filesystem::path temporary =

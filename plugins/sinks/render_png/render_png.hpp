@@ -4,7 +4,7 @@
 //   plexus::render_png::Scene scene{obstacles, pose};   // world-frame obstacles, sensor pose
 //   scene.depth = depth.get();                         // optional: false-colour background
 //   cv::Mat picture = plexus::render_png::render(scene, plexus::render_png::Options{});
-//   plexus::render_png::write_png(dir / plexus::render_png::frame_file_name(7), picture);
+//   plexus::render_png::write_png(dir / plexus::frame_file_name(7, "png"), picture);
 //
 // Left panel: the colour image, else the depth image in false colour, else the organized
 // camera-frame cloud's z in false colour, else black; its size is the image's (or the
@@ -48,9 +48,6 @@ cv::Scalar id_colour(std::int64_t id);
 // The picture (CV_8UC3): left panel, then the top view. Throws plexus::Error for inputs in
 // the wrong frame, images of the wrong type, or a cloud background that is not organized.
 cv::Mat render(const Scene& scene, const Options& options);
-
-// "frame_000007.png": zero-padded, so name order is frame order.
-std::string frame_file_name(std::int64_t frame);
 
 // Writes `picture` to `file` through a temporary file beside it and a rename, so the file is
 // complete or absent. Throws plexus::Error naming the file when that fails.

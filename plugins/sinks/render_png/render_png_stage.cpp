@@ -1,8 +1,8 @@
 // render_png_stage.cpp — the render_png sink: every `every`-th frame as a PNG (camera view
 // with the SSVs projected, and a top view of the world), and the plugin's manifest.
 #include <filesystem>
-#include <system_error>
 
+#include "plexus/frame_files.hpp"
 #include "plexus/plexus.hpp"
 #include "plexus/types/cloud.hpp"
 #include "plexus/types/clusters.hpp"
@@ -60,11 +60,7 @@ class RenderPng final : public plexus::Stage {
     every_ = p.integer("every");
     options_.extent = p.real("extent");
     options_.intrinsics = {p.real("fx"), p.real("fy"), p.real("cx"), p.real("cy")};
-    std::error_code error;
-    std::filesystem::create_directories(folder_, error);
-    if (error || !std::filesystem::is_directory(folder_))
-      throw plexus::ParamError("path", "cannot create the folder " + folder_.string() +
-                                           (error ? ": " + error.message() : ""));
+    plexus::create_output_folder(folder_, "path");
   }
 
   void process(plexus::StageContext& ctx) override {
@@ -81,7 +77,7 @@ class RenderPng final : public plexus::Stage {
     scene.cloud = cloud.get();
     scene.clusters = clusters.get();
     options_.frame = ctx.frame();
-    plexus::render_png::write_png(folder_ / plexus::render_png::frame_file_name(ctx.frame()),
+    plexus::render_png::write_png(folder_ / plexus::frame_file_name(ctx.frame(), "png"),
                                   plexus::render_png::render(scene, options_));
     ctx.results().count("pictures");
     ctx.results().set("path", folder_.string());

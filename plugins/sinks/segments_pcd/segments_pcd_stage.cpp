@@ -2,8 +2,8 @@
 // the original points with their segment label (x y z label), one file per frame, and the
 // plugin's manifest.
 #include <filesystem>
-#include <system_error>
 
+#include "plexus/frame_files.hpp"
 #include "plexus/plexus.hpp"
 #include "plexus/types/cloud.hpp"
 #include "plexus/types/clusters.hpp"
@@ -41,11 +41,7 @@ class SegmentsPcd final : public plexus::Stage {
 
   void configure(const plexus::Params& p) override {
     folder_ = p.path("path");
-    std::error_code error;
-    std::filesystem::create_directories(folder_, error);
-    if (error || !std::filesystem::is_directory(folder_))
-      throw plexus::ParamError("path", "cannot create the folder " + folder_.string() +
-                                           (error ? ": " + error.message() : ""));
+    plexus::create_output_folder(folder_, "path");
   }
 
   void process(plexus::StageContext& ctx) override {
@@ -53,7 +49,8 @@ class SegmentsPcd final : public plexus::Stage {
     const auto clusters = ctx.input<plexus::Clusters>("clusters");
     const auto voxel_of = ctx.input<plexus::IndexMap>("voxel_of");
     plexus::sinks::segment_labels(*cloud, *clusters, voxel_of.get(), labels_);
-    writer_.write(folder_ / plexus::sinks::frame_file_name(ctx.frame()), cloud->points, labels_);
+    writer_.write(folder_ / plexus::frame_file_name(ctx.frame(), "pcd"), cloud->points, &labels_,
+                  "segments_pcd");
     ctx.results().count("files");
     ctx.results().set("path", folder_.string());
   }
@@ -63,7 +60,7 @@ class SegmentsPcd final : public plexus::Stage {
  private:
   std::filesystem::path folder_;
   std::vector<std::uint32_t> labels_;  // reused from frame to frame
-  plexus::sinks::PcdWriter writer_;
+  plexus::BinaryPcdWriter writer_;
 };
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "plexus/error.hpp"
+#include "plexus/frame_files.hpp"
 #include "plexus/testing/gtest.hpp"
 #include "plexus/types/cloud.hpp"
 #include "plexus/types/clusters.hpp"
@@ -204,7 +205,7 @@ TEST(SegmentsPcd, NameOrderIsFrameOrder) {
     EXPECT_EQ(frames[k].first->points[0].y, static_cast<float>(k));
     EXPECT_EQ(frames[k].second->values, std::vector<std::uint32_t>(k + 1, 1u));
   }
-  EXPECT_EQ(plexus::sinks::frame_file_name(123456), "frame_123456.pcd");
+  EXPECT_EQ(plexus::frame_file_name(123456, "pcd"), "frame_123456.pcd");
   fs::remove_all(dir);
 }
 
@@ -287,12 +288,13 @@ TEST(SegmentsPcd, NanPointsAreLabelledZero) {
 }
 
 TEST(SegmentsPcd, WriterRefusesMismatchedLabels) {
-  plexus::sinks::PcdWriter writer;
+  plexus::BinaryPcdWriter writer;
   const fs::path dir = scratch("writer");
-  EXPECT_THROW(writer.write(dir / "x.pcd", organized_cloud()->points, {1, 2}), plexus::Error);
+  const std::vector<std::uint32_t> two = {1, 2}, twelve(12, 0);
+  EXPECT_THROW(writer.write(dir / "x.pcd", organized_cloud()->points, &two, "test"),
+               plexus::Error);
   EXPECT_FALSE(fs::exists(dir / "x.pcd"));
-  EXPECT_THROW(writer.write(dir / "missing" / "x.pcd", organized_cloud()->points,
-                            std::vector<std::uint32_t>(12, 0)),
+  EXPECT_THROW(writer.write(dir / "missing" / "x.pcd", organized_cloud()->points, &twelve, "test"),
                plexus::Error);
   fs::remove_all(dir);
 }
