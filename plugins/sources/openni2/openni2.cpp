@@ -1,0 +1,374 @@
+// openni2.cpp — the openni2 source stage and the plugin's manifest.
+#include "openni2.hpp"
+
+#include "played_file.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <regex>
+#include <string>
+
+#include <OpenNI.h>
+#include <opencv2/imgproc.hpp>
+
+#include <plexus/error.hpp>
+#include <plexus/plugin.hpp>
+#include <plexus/types/images.hpp>
+
+namespace openni2_source {
+
+namespace {
+
+// How long a live device may take to deliver a frame before the stage gives up.
+constexpr int kFrameTimeoutMs = 2000;
+
+const char* stream_name(openni::SensorType type) {
+  return type == openni::SENSOR_DEPTH ? "depth" : "color";
+}
+
+// Units per metre of a depth pixel format; 0 for formats this stage cannot convert.
+double depth_units_per_metre(openni::PixelFormat format) {
+  switch (format) {
+    case openni::PIXEL_FORMAT_DEPTH_1_MM: return 1000.0;
+    case openni::PIXEL_FORMAT_DEPTH_100_UM: return 10000.0;
+    default: return 0.0;
+  }
+}
+
+bool is_depth_format(openni::PixelFormat format) { return depth_units_per_metre(format) > 0.0; }
+
+// A stream's horizontal and vertical fields of view, radians.
+struct FieldOfView {
+  double horizontal = 0.0, vertical = 0.0;
+  bool valid() const {
+    return horizontal > 0.0 && horizontal < M_PI && vertical > 0.0 && vertical < M_PI;
+  }
+};
+
+FieldOfView field_of_view(const openni::VideoStream& stream) {
+  return {stream.getHorizontalFieldOfView(), stream.getVerticalFieldOfView()};
+}
+
+// Pinhole intrinsics from fields of view, centred principal point.
+plexus::PinholeIntrinsics intrinsics_from_fov(const FieldOfView& fov, int width, int height) {
+  plexus::PinholeIntrinsics k;
+  k.fx = width / (2.0 * std::tan(fov.horizontal / 2.0));
+  k.fy = height / (2.0 * std::tan(fov.vertical / 2.0));
+  k.cx = (width - 1) / 2.0;
+  k.cy = (height - 1) / 2.0;
+  return k;
+}
+
+std::string describe_mode(const openni::VideoMode& m) {
+  return std::to_string(m.getResolutionX()) + "x" + std::to_string(m.getResolutionY()) + "@" +
+         std::to_string(m.getFps());
+}
+
+}  // namespace
+
+std::vector<std::string> attached_device_uris() {
+  ensure_openni_initialized();
+  openni::Array<openni::DeviceInfo> devices;
+  openni::OpenNI::enumerateDevices(&devices);
+  std::vector<std::string> uris;
+  for (int i = 0; i < devices.getSize(); ++i) {
+    const std::string uri = devices[i].getUri();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(uri, ec)) uris.push_back(uri);
+  }
+  return uris;
+}
+
+DepthMode parse_depth_mode(const std::string& text) {
+  static const std::regex pattern(R"(\s*(\d+)\s*x\s*(\d+)\s*@\s*(\d+)\s*)");
+  std::smatch m;
+  if (!std::regex_match(text, m, pattern))
+    throw plexus::ParamError("depth_mode", "depth_mode '" + text +
+                                               "' is not of the form WxH@fps, e.g. 640x480@30");
+  DepthMode mode{std::stoi(m[1]), std::stoi(m[2]), std::stoi(m[3])};
+  if (mode.width <= 0 || mode.height <= 0 || mode.fps <= 0)
+    throw plexus::ParamError("depth_mode",
+                             "depth_mode '" + text + "' has a zero dimension or rate");
+  return mode;
+}
+
+struct OpenNI2Source::Device {
+  // A recording plays through `file`; a live sensor through `live` and the owned streams.
+  std::unique_ptr<PlayedFile> file;
+  openni::Device live;
+  openni::VideoStream live_depth;
+  openni::VideoStream live_color;
+  openni::VideoStream* depth = nullptr;  // the stream in use, in `file` or `live_depth`
+  openni::VideoStream* color = nullptr;  // null when there is no colour stream
+  FieldOfView depth_fov;
+  FieldOfView color_fov;   // the depth stream's when the colour stream reports none
+  bool recording = false;
+  bool closed = false;
+  int depth_frames_total = 0;  // recordings only
+  int color_frames_total = 0;  // recordings only
+  int depth_frames_read = 0;
+  int color_frames_read = 0;
+  std::int64_t color_frames_sent = 0;
+  std::string source;          // uri or file, for messages
+
+  ~Device() { close(); }
+
+  // Ends playback or capture. A recording closes through PlayedFile (device first, see
+  // played_file.hpp); a live sensor in OpenNI2's usual order.
+  void close() {
+    if (closed) return;
+    closed = true;
+    if (file) {
+      file->close();
+      return;
+    }
+    for (openni::VideoStream* s : {&live_depth, &live_color})
+      if (s->isValid()) { s->stop(); s->destroy(); }
+    if (live.isValid()) live.close();
+  }
+
+  // Reads the next frame of `stream`; a live device must deliver within kFrameTimeoutMs. A
+  // recording in manual playback (speed -1) produces a frame on each readFrame, so waiting
+  // first would block for ever.
+  void read(openni::VideoStream& stream, openni::VideoFrameRef& frame) {
+    const char* name = stream_name(stream.getSensorInfo().getSensorType());
+    if (!recording) {
+      openni::VideoStream* streams[] = {&stream};
+      int ready = -1;
+      if (openni::OpenNI::waitForAnyStream(streams, 1, &ready, kFrameTimeoutMs) !=
+          openni::STATUS_OK)
+        throw plexus::Error(std::string("openni2: no frame from the ") + name + " stream of '" +
+                            source + "' within " + std::to_string(kFrameTimeoutMs) + " ms");
+    }
+    if (stream.readFrame(&frame) != openni::STATUS_OK || !frame.isValid())
+      throw plexus::Error(std::string("openni2: reading the ") + name + " stream of '" + source +
+                          "' failed: " + openni::OpenNI::getExtendedError());
+  }
+};
+
+OpenNI2Source::OpenNI2Source() = default;
+OpenNI2Source::~OpenNI2Source() { close(); }
+
+void OpenNI2Source::close() { device_.reset(); }
+
+plexus::StageContract OpenNI2Source::contract() {
+  using plexus::ParamSpec;
+  return plexus::ContractBuilder("openni2", plexus::StageKind::source)
+      .doc("Depth (and colour) frames from an OpenNI2 device (Kinect, Xtion, PrimeSense) or an "
+           ".oni recording, through OpenNI2. A recording plays once and ends after its last "
+           "depth frame; intrinsics come from the streams' fields of view.")
+      .output<plexus::DepthImage>("depth",
+                                  "CV_16UC1; depth_scale 1000 (1 mm format) or 10000 (100 um); "
+                                  "0 = no return; stamp from the frame timestamp")
+      .output<plexus::ColorImage>("color",
+                                  "BGR from the RGB888 colour stream, read on the same tick as "
+                                  "depth; only when `color` is on and the source has one")
+      .param(ParamSpec::string("uri", "")
+                 .doc("device URI (as OpenNI2 lists it); empty: the first attached device. "
+                      "Exclusive with `file`"))
+      .param(ParamSpec::input_path("file").doc("an .oni recording to play instead of a device"))
+      .param(ParamSpec::string("depth_mode", "640x480@30")
+                 .doc("WxH@fps of a device's depth stream; a recording plays what it holds"))
+      .param(ParamSpec::boolean("color", true)
+                 .doc("open the colour stream when the device or recording has one"))
+      .build();
+}
+
+namespace {
+
+// Opens `source` as a live sensor into `device`, with its depth stream created in `depth` in
+// `mode` (1 mm or 100 um formats only); `mode_text` is the parameter as written.
+void open_live_depth(openni::Device& device, openni::VideoStream& depth,
+                     const std::string& source, const DepthMode& mode,
+                     const std::string& mode_text) {
+  if (device.open(source.c_str()) != openni::STATUS_OK)
+    throw plexus::ParamError("uri", "openni2: cannot open '" + source + "': " +
+                                        openni::OpenNI::getExtendedError());
+  if (!device.hasSensor(openni::SENSOR_DEPTH))
+    throw plexus::ParamError("uri", "openni2: '" + source + "' has no depth stream");
+  if (depth.create(device, openni::SENSOR_DEPTH) != openni::STATUS_OK)
+    throw plexus::Error("openni2: cannot create the depth stream of '" + source +
+                        "': " + openni::OpenNI::getExtendedError());
+  const openni::Array<openni::VideoMode>& modes = depth.getSensorInfo().getSupportedVideoModes();
+  const openni::VideoMode* chosen = nullptr;
+  std::string available;
+  for (int i = 0; i < modes.getSize(); ++i) {
+    const openni::VideoMode& m = modes[i];
+    if (!is_depth_format(m.getPixelFormat())) continue;
+    available += (available.empty() ? "" : ", ") + describe_mode(m);
+    if (m.getResolutionX() == mode.width && m.getResolutionY() == mode.height &&
+        m.getFps() == mode.fps && chosen == nullptr)
+      chosen = &m;
+  }
+  if (chosen == nullptr)
+    throw plexus::ParamError("depth_mode", "device '" + source + "' has no depth mode " +
+                                               mode_text + " in millimetres; it has: " +
+                                               available);
+  if (depth.setVideoMode(*chosen) != openni::STATUS_OK)
+    throw plexus::Error("openni2: cannot set depth mode " + describe_mode(*chosen) + " on '" +
+                        source + "': " + openni::OpenNI::getExtendedError());
+}
+
+// Creates the live sensor's colour stream in `color` when it has one: the RGB888 mode at the
+// depth mode's resolution and rate if listed, else the first RGB888 mode. False when there is
+// no such stream, which is not an error.
+bool open_live_color(openni::Device& device, openni::VideoStream& color,
+                     const DepthMode& mode) {
+  if (!device.hasSensor(openni::SENSOR_COLOR) ||
+      color.create(device, openni::SENSOR_COLOR) != openni::STATUS_OK)
+    return false;
+  const openni::Array<openni::VideoMode>& modes = color.getSensorInfo().getSupportedVideoModes();
+  const openni::VideoMode* chosen = nullptr;
+  for (int i = 0; i < modes.getSize(); ++i) {
+    const openni::VideoMode& m = modes[i];
+    if (m.getPixelFormat() != openni::PIXEL_FORMAT_RGB888) continue;
+    if (chosen == nullptr || (m.getResolutionX() == mode.width &&
+                              m.getResolutionY() == mode.height && m.getFps() == mode.fps))
+      chosen = &m;
+  }
+  if (chosen == nullptr || color.setVideoMode(*chosen) != openni::STATUS_OK) {
+    color.destroy();
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+void OpenNI2Source::configure(const plexus::Params& params) {
+  close();
+  const std::string uri = params.string("uri");
+  const bool from_file = params.has("file");
+  if (from_file && !uri.empty())
+    throw plexus::ParamError("file", "give either `uri` or `file`, not both");
+  const DepthMode mode = parse_depth_mode(params.string("depth_mode"));
+
+  std::string path;
+  if (from_file) {
+    path = params.path("file").string();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+      throw plexus::ParamError("file", "recording '" + path + "' does not exist");
+  }
+
+  auto dev = std::make_unique<Device>();
+  dev->recording = from_file;
+  if (from_file) {
+    dev->source = path;
+    dev->file = std::make_unique<PlayedFile>(path);
+    if (!dev->file->device().hasSensor(openni::SENSOR_DEPTH) ||
+        (dev->depth = dev->file->add_stream(openni::SENSOR_DEPTH)) == nullptr)
+      throw plexus::ParamError("file", "recording '" + path + "' has no depth stream");
+    dev->depth_frames_total = dev->file->frame_count(*dev->depth);
+    if (dev->depth_frames_total <= 0)
+      throw plexus::ParamError("file", "recording '" + path + "' holds no depth frames");
+    if (params.boolean("color") &&
+        (dev->color = dev->file->add_stream(openni::SENSOR_COLOR)) != nullptr)
+      dev->color_frames_total = dev->file->frame_count(*dev->color);
+  } else {
+    ensure_openni_initialized();
+    if (uri.empty()) {
+      const std::vector<std::string> uris = attached_device_uris();
+      if (uris.empty())
+        throw plexus::ParamError("uri",
+                                 "no OpenNI2 device found; give `file` to play a recording");
+      dev->source = uris.front();
+    } else {
+      dev->source = uri;
+    }
+    open_live_depth(dev->live, dev->live_depth, dev->source, mode, params.string("depth_mode"));
+    dev->depth = &dev->live_depth;
+    if (params.boolean("color") && open_live_color(dev->live, dev->live_color, mode))
+      dev->color = &dev->live_color;
+  }
+
+  dev->depth_fov = field_of_view(*dev->depth);
+  if (!dev->depth_fov.valid())
+    throw plexus::Error("openni2: the depth stream of '" + dev->source +
+                        "' reports no field of view, so it has no intrinsics");
+  // Recordings (the kinect_oni fixture among them) may store 0 for the colour stream's field
+  // of view; the depth stream's is the best estimate then (Kinect's two cameras see about the
+  // same field).
+  if (dev->color != nullptr) {
+    dev->color_fov = field_of_view(*dev->color);
+    if (!dev->color_fov.valid()) dev->color_fov = dev->depth_fov;
+  }
+
+  if (dev->depth->start() != openni::STATUS_OK)
+    throw plexus::Error("openni2: cannot start the depth stream of '" + dev->source +
+                        "': " + openni::OpenNI::getExtendedError());
+  if (dev->color != nullptr && dev->color->start() != openni::STATUS_OK)
+    throw plexus::Error("openni2: cannot start the colour stream of '" + dev->source +
+                        "': " + openni::OpenNI::getExtendedError());
+  device_ = std::move(dev);
+}
+
+void OpenNI2Source::process(plexus::StageContext& ctx) {
+  if (!device_) throw plexus::Error("openni2: process() after finish()");
+  Device& dev = *device_;
+  if (dev.recording && dev.depth_frames_read >= dev.depth_frames_total) {
+    ctx.end_of_stream();
+    return;
+  }
+
+  openni::VideoFrameRef frame;
+  dev.read(*dev.depth, frame);
+  ++dev.depth_frames_read;
+  const openni::VideoMode mode = frame.getVideoMode();
+  const double units = depth_units_per_metre(mode.getPixelFormat());
+  if (units == 0.0)
+    throw plexus::Error("openni2: depth stream of '" + dev.source +
+                        "' has pixel format " + std::to_string(mode.getPixelFormat()) +
+                        ", not 1 mm or 100 um");
+  plexus::DepthImage depth;
+  depth.depth = cv::Mat(frame.getHeight(), frame.getWidth(), CV_16UC1,
+                        const_cast<void*>(frame.getData()),
+                        static_cast<std::size_t>(frame.getStrideInBytes()))
+                    .clone();
+  depth.depth_scale = units;
+  depth.intrinsics = intrinsics_from_fov(dev.depth_fov, frame.getWidth(), frame.getHeight());
+  depth.stamp = static_cast<double>(frame.getTimestamp()) * 1e-6;
+  frame.release();
+  ctx.output("depth", std::move(depth));
+
+  if (dev.color != nullptr && (!dev.recording || dev.color_frames_read < dev.color_frames_total)) {
+    openni::VideoFrameRef cframe;
+    dev.read(*dev.color, cframe);
+    ++dev.color_frames_read;
+    if (cframe.getVideoMode().getPixelFormat() != openni::PIXEL_FORMAT_RGB888)
+      throw plexus::Error("openni2: colour stream of '" + dev.source + "' has pixel format " +
+                          std::to_string(cframe.getVideoMode().getPixelFormat()) +
+                          ", not RGB888");
+    plexus::ColorImage color;
+    const cv::Mat rgb(cframe.getHeight(), cframe.getWidth(), CV_8UC3,
+                      const_cast<void*>(cframe.getData()),
+                      static_cast<std::size_t>(cframe.getStrideInBytes()));
+    cv::cvtColor(rgb, color.image, cv::COLOR_RGB2BGR);
+    color.intrinsics = intrinsics_from_fov(dev.color_fov, cframe.getWidth(), cframe.getHeight());
+    color.stamp = static_cast<double>(cframe.getTimestamp()) * 1e-6;
+    cframe.release();
+    ctx.output("color", std::move(color));
+    ++dev.color_frames_sent;
+  }
+  ctx.results().count("frames");
+  // After its last frame a file's player thread spins until the device closes: close now
+  // rather than when the pipeline finishes.
+  if (dev.recording && dev.depth_frames_read >= dev.depth_frames_total) dev.close();
+}
+
+void OpenNI2Source::finish(plexus::Results& results) {
+  if (device_) results.set("color_frames", static_cast<double>(device_->color_frames_sent));
+  close();
+}
+
+}  // namespace openni2_source
+
+namespace plexus_openni2 {
+plexus::PluginManifest manifest() {
+  plexus::PluginManifest m("openni2", "0.1.0");
+  m.stage<openni2_source::OpenNI2Source>();
+  return m;
+}
+}  // namespace plexus_openni2
+
+PLEXUS_PLUGIN(plexus_openni2::manifest)
