@@ -362,6 +362,27 @@ TEST_F(CliTest, AbSegmentersOnMosdKeepTheirScores) {
   }
 }
 
+// The .oni recording end to end: 12 frames, then the stream ends; every frame's cloud and
+// picture written, and the run says where the pictures went.
+TEST_F(CliTest, KinectOniPipelinePlaysTheRecordingOnceAndDrawsIt) {
+  PLEXUS_REQUIRE_SHARED_DATA(data, "kinect_oni");
+  const fs::path out = dir_ / "oni";
+  auto r = plexus({"run", (kSource / "pipelines" / "kinect_oni.yaml").string(), "--out",
+                   out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("12 frames"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("pictures.path = " + (out / "pictures").string()), std::string::npos)
+      << r.out;
+  auto count = [](const fs::path& dir, const char* ext) {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(dir)) n += e.path().extension() == ext;
+    return n;
+  };
+  EXPECT_EQ(count(out / "pictures", ".png"), 12);
+  EXPECT_EQ(count(out / "clouds", ".pcd"), 12);
+  EXPECT_EQ(slurp(out / "pictures" / "frame_000011.png").substr(1, 3), "PNG");
+}
+
 // The repository's pipelines validate with the real plugins.
 TEST_F(CliTest, EveryPipelineInTheRepositoryValidates) {
   int count = 0;
