@@ -99,8 +99,8 @@ RunReport run(const ValidatedPipeline& pipeline,
 
 class LolaSynthetic : public ::testing::Test {
  protected:
-  fs::path out_ = fs::temp_directory_path() / ("plexus_lola_" + std::to_string(::getpid()));
-  void TearDown() override { fs::remove_all(out_); }
+  plexus::testing::ScratchDir scratch_;
+  const fs::path out_ = scratch_.path();
 };
 
 // Checks coverage on every frame: of every object with at least 200 visible points, at most
@@ -112,8 +112,8 @@ class LolaSynthetic : public ::testing::Test {
 // Even inside it, faces seen at a grazing angle leave a few samples more than the tolerance
 // apart; they form clusters below min_points and are dropped, so not every point is covered.
 void check_coverage(const std::vector<std::string>& sets, double allowed_outside) {
-  const fs::path out = fs::temp_directory_path() / ("plexus_lola_cov_" + std::to_string(::getpid()));
-  const auto pipeline = load(kPipelines / "lola.yaml", sets, out);
+  const plexus::testing::ScratchDir out;
+  const auto pipeline = load(kPipelines / "lola.yaml", sets, out.path());
   const auto* seg = &pipeline.stages[*pipeline.index_of("segmenter")];
   const double leaf = pipeline.stages[*pipeline.index_of("voxel")].params.real("leaf");
   const double plane_band = seg->params.real("distance_threshold") + leaf;
@@ -171,7 +171,6 @@ void check_coverage(const std::vector<std::string>& sets, double allowed_outside
       }
     }
   }, true);
-  fs::remove_all(out);
   EXPECT_GT(objects_checked, 30 * 4);  // several objects in view on every frame
   EXPECT_GT(ssvs_checked, 30 * 4);
   std::cout << "coverage: " << all_outside << " of " << all_points
@@ -290,8 +289,8 @@ TEST(LolaRecording, TheThreeObstaclesAreRealCoveredAndAlone) {
       {"upright cylinder", {0.99, -0.44, 0.0}, {1.19, -0.24, 0.22}},
       {"bar frame", {1.84, -0.32, 0.0}, {2.24, 0.28, 0.23}},
   };
-  const fs::path out = fs::temp_directory_path() / ("plexus_lola_rec_" + std::to_string(::getpid()));
-  const auto pipeline = load(kPipelines / "lola_recording.yaml", {"frames=12"}, out);
+  const plexus::testing::ScratchDir out;
+  const auto pipeline = load(kPipelines / "lola_recording.yaml", {"frames=12"}, out.path());
   std::shared_ptr<const Obstacles> last_real, last_detected;
   std::shared_ptr<const Cloud> last_world;
   run(pipeline, [&](std::int64_t, const Frame& f) {
@@ -299,7 +298,6 @@ TEST(LolaRecording, TheThreeObstaclesAreRealCoveredAndAlone) {
     last_detected = f.detected;
     last_world = f.world;
   }, false);
-  fs::remove_all(out);
   ASSERT_TRUE(last_real);
   std::set<std::int64_t> ids;
   for (const auto& box : obstacles) {

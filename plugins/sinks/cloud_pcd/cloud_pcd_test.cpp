@@ -7,7 +7,6 @@
 #include <vector>
 
 #include <pcl/io/pcd_io.h>
-#include <unistd.h>
 
 #include "plexus/error.hpp"
 #include "plexus/testing/gtest.hpp"
@@ -16,23 +15,10 @@
 namespace {
 
 namespace fs = std::filesystem;
+using plexus::testing::file_names;
+using plexus::testing::ScratchDir;
 using plexus::testing::StageHarness;
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-
-fs::path scratch(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("cloud_pcd_test_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::vector<std::string> names_in(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
-  std::sort(names.begin(), names.end());
-  return names;
-}
 
 // 4 x 3 organized, point 5 NaN; `shift` makes frames distinguishable.
 std::shared_ptr<const plexus::Cloud> organized_cloud(float shift) {
@@ -65,7 +51,8 @@ void expect_same_points(const pcl::PointCloud<pcl::PointXYZ>& read,
 }
 
 TEST(CloudPcd, WritesOrganizedCloudsWithNaNInFrameOrder) {
-  const fs::path dir = scratch("organized");
+  const ScratchDir scratch;
+  const fs::path& dir = scratch.path();
   StageHarness sink("cloud_pcd", "{path: out}", dir);
   std::vector<std::shared_ptr<const plexus::Cloud>> clouds;
   for (int frame = 0; frame < 3; ++frame) {
@@ -76,13 +63,13 @@ TEST(CloudPcd, WritesOrganizedCloudsWithNaNInFrameOrder) {
   sink.finish();
   EXPECT_EQ(sink.results().counters().at("files"), 3);
   EXPECT_EQ(std::get<std::string>(sink.results().summaries().at("path")), (dir / "out").string());
-  EXPECT_EQ(names_in(dir / "out"),
+  EXPECT_EQ(file_names(dir / "out"),
             (std::vector<std::string>{"frame_000000.pcd", "frame_000001.pcd", "frame_000002.pcd"}))
       << "and no temporary file left";
   for (int frame = 0; frame < 3; ++frame) {
     pcl::PointCloud<pcl::PointXYZ> read;
     ASSERT_EQ(pcl::io::loadPCDFile(
-                  (dir / "out" / names_in(dir / "out")[static_cast<std::size_t>(frame)]).string(),
+                  (dir / "out" / file_names(dir / "out")[static_cast<std::size_t>(frame)]).string(),
                   read),
               0);
     expect_same_points(read, clouds[static_cast<std::size_t>(frame)]->points);
@@ -91,7 +78,8 @@ TEST(CloudPcd, WritesOrganizedCloudsWithNaNInFrameOrder) {
 }
 
 TEST(CloudPcd, WritesAWorldFrameUnorganizedCloud) {
-  const fs::path dir = scratch("world");
+  const ScratchDir scratch;
+  const fs::path& dir = scratch.path();
   auto cloud = std::make_shared<plexus::Cloud>();
   for (int i = 0; i < 100; ++i)
     cloud->points.push_back(pcl::PointXYZ(1.f + 0.01f * i, -0.5f + 0.003f * i, 0.25f * (i % 7)));
@@ -109,7 +97,8 @@ TEST(CloudPcd, WritesAWorldFrameUnorganizedCloud) {
 }
 
 TEST(CloudPcd, AnUnwritableFolderIsAnError) {
-  const fs::path dir = scratch("blocked");
+  const ScratchDir scratch;
+  const fs::path& dir = scratch.path();
   std::FILE* f = std::fopen((dir / "file").c_str(), "w");  // a file where a folder must go
   ASSERT_NE(f, nullptr);
   std::fclose(f);

@@ -1,6 +1,5 @@
 // obstacle_jsonl_stage_test.cpp — the obstacle_jsonl sink as a pipeline loads it, through
 // StageHarness: output path resolution, one line per frame, results, errors.
-#include <unistd.h>
 
 #include <fstream>
 #include <limits>
@@ -15,20 +14,8 @@
 namespace {
 
 using nlohmann::json;
+using plexus::testing::ScratchDir;
 using plexus::testing::StageHarness;
-
-struct TempDir {
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path = std::filesystem::temp_directory_path() /
-           ("plexus_obstacle_jsonl_stage_" + std::string(info->name()) + "_" +
-            std::to_string(::getpid()));
-    std::filesystem::remove_all(path);
-    std::filesystem::create_directories(path);
-  }
-  ~TempDir() { std::filesystem::remove_all(path); }
-  std::filesystem::path path;
-};
 
 std::vector<std::string> lines_of(const std::filesystem::path& p) {
   std::ifstream in(p);
@@ -57,10 +44,10 @@ plexus::Obstacles one_obstacle(double x) {
 }
 
 TEST(ObstacleJsonlStage, WritesOneLinePerFrameUnderTheOutputFolder) {
-  TempDir dir;
-  const auto path = dir.path / "sub" / "obs.jsonl";
+  ScratchDir dir;
+  const auto path = dir / "sub" / "obs.jsonl";
   {
-    StageHarness sink("obstacle_jsonl", "{path: sub/obs.jsonl}", dir.path);
+    StageHarness sink("obstacle_jsonl", "{path: sub/obs.jsonl}", dir.path());
     sink.set_input("obstacles", one_obstacle(0.99));
     sink.run();
     sink.set_input("obstacles", plexus::Obstacles{});
@@ -83,19 +70,19 @@ TEST(ObstacleJsonlStage, WritesOneLinePerFrameUnderTheOutputFolder) {
 }
 
 TEST(ObstacleJsonlStage, DefaultsToObstaclesJsonlAndTruncatesAnEarlierRun) {
-  TempDir dir;
-  std::ofstream(dir.path / "obstacles.jsonl") << "{\"frame\": 99}\n";
-  StageHarness sink("obstacle_jsonl", "{}", dir.path);
-  EXPECT_EQ(read_all(dir.path / "obstacles.jsonl"), "");
+  ScratchDir dir;
+  std::ofstream(dir / "obstacles.jsonl") << "{\"frame\": 99}\n";
+  StageHarness sink("obstacle_jsonl", "{}", dir.path());
+  EXPECT_EQ(read_all(dir / "obstacles.jsonl"), "");
   sink.set_input("obstacles", one_obstacle(1.0));
   sink.run();
   sink.finish();
-  EXPECT_EQ(lines_of(dir.path / "obstacles.jsonl").size(), 1u);
+  EXPECT_EQ(lines_of(dir / "obstacles.jsonl").size(), 1u);
 }
 
 TEST(ObstacleJsonlStage, ACameraFrameInputIsAnError) {
-  TempDir dir;
-  StageHarness sink("obstacle_jsonl", "{}", dir.path);
+  ScratchDir dir;
+  StageHarness sink("obstacle_jsonl", "{}", dir.path());
   plexus::Obstacles obs = one_obstacle(1.0);
   obs.frame_id = "camera";
   sink.set_input("obstacles", obs);
@@ -107,15 +94,15 @@ TEST(ObstacleJsonlStage, ACameraFrameInputIsAnError) {
     EXPECT_NE(std::string(e.what()).find("'world'"), std::string::npos) << e.what();
   }
   sink.finish();
-  EXPECT_EQ(read_all(dir.path / "obstacles.jsonl"), "");
+  EXPECT_EQ(read_all(dir / "obstacles.jsonl"), "");
 }
 
 TEST(ObstacleJsonlStage, NaNIsAnErrorAndWritesNoPartialLine) {
-  TempDir dir;
-  StageHarness sink("obstacle_jsonl", "{path: obs.jsonl}", dir.path);
+  ScratchDir dir;
+  StageHarness sink("obstacle_jsonl", "{path: obs.jsonl}", dir.path());
   sink.set_input("obstacles", one_obstacle(1.0));
   sink.run();
-  const std::string after_first = read_all(dir.path / "obs.jsonl");
+  const std::string after_first = read_all(dir / "obs.jsonl");
   sink.set_input("obstacles", one_obstacle(std::numeric_limits<double>::quiet_NaN()));
   try {
     sink.run();
@@ -125,15 +112,15 @@ TEST(ObstacleJsonlStage, NaNIsAnErrorAndWritesNoPartialLine) {
         << e.what();
   }
   sink.finish();
-  EXPECT_EQ(read_all(dir.path / "obs.jsonl"), after_first);
-  EXPECT_EQ(lines_of(dir.path / "obs.jsonl").size(), 1u);
+  EXPECT_EQ(read_all(dir / "obs.jsonl"), after_first);
+  EXPECT_EQ(lines_of(dir / "obs.jsonl").size(), 1u);
 }
 
 TEST(ObstacleJsonlStage, AnUnwritablePathIsAnError) {
-  TempDir dir;
-  std::ofstream(dir.path / "file") << "x";
+  ScratchDir dir;
+  std::ofstream(dir / "file") << "x";
   try {
-    StageHarness sink("obstacle_jsonl", "{path: file/obs.jsonl}", dir.path);
+    StageHarness sink("obstacle_jsonl", "{path: file/obs.jsonl}", dir.path());
     FAIL() << "no error";
   } catch (const plexus::Error& e) {
     EXPECT_NE(std::string(e.what()).find("cannot create the folder"), std::string::npos)

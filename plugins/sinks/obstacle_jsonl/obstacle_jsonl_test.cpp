@@ -1,7 +1,6 @@
 // obstacle_jsonl_test.cpp — the JSON line format and the whole-line file writer, directly.
 #include "obstacle_jsonl.hpp"
 
-#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -12,26 +11,14 @@
 #include <nlohmann/json.hpp>
 
 #include "plexus/error.hpp"
+#include "plexus/testing/gtest.hpp"
 
 namespace {
 
 using nlohmann::json;
 using plexus::sinks::JsonlFile;
 using plexus::sinks::obstacles_json_line;
-
-// A fresh folder under the system temp folder, removed with everything in it at the end.
-struct TempDir {
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path = std::filesystem::temp_directory_path() /
-           ("plexus_obstacle_jsonl_" + std::string(info->name()) + "_" +
-            std::to_string(::getpid()));
-    std::filesystem::remove_all(path);
-    std::filesystem::create_directories(path);
-  }
-  ~TempDir() { std::filesystem::remove_all(path); }
-  std::filesystem::path path;
-};
+using plexus::testing::ScratchDir;
 
 std::string read_all(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -154,8 +141,8 @@ TEST(ObstacleJsonl, NaNOrInfinityAnywhereIsAnErrorNamingWhere) {
 }
 
 TEST(JsonlFile, CreatesFoldersTruncatesAndAppendsWholeLines) {
-  TempDir dir;
-  const auto path = dir.path / "a" / "b" / "obstacles.jsonl";
+  ScratchDir dir;
+  const auto path = dir / "a" / "b" / "obstacles.jsonl";
   {
     std::filesystem::create_directories(path.parent_path());
     std::ofstream(path) << "stale content of an earlier run\n";
@@ -172,8 +159,8 @@ TEST(JsonlFile, CreatesFoldersTruncatesAndAppendsWholeLines) {
 }
 
 TEST(JsonlFile, AnUnopenablePathIsAnErrorNamingIt) {
-  TempDir dir;
-  const auto blocker = dir.path / "not_a_folder";
+  ScratchDir dir;
+  const auto blocker = dir / "not_a_folder";
   std::ofstream(blocker) << "x";
   try {
     JsonlFile file(blocker / "obstacles.jsonl");

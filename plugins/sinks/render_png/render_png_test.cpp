@@ -7,7 +7,6 @@
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
-#include <unistd.h>
 
 #include "plexus/error.hpp"
 #include "plexus/testing/gtest.hpp"
@@ -20,22 +19,9 @@
 namespace {
 
 namespace fs = std::filesystem;
+using plexus::testing::file_names;
+using plexus::testing::ScratchDir;
 using plexus::testing::StageHarness;
-
-fs::path scratch(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("render_png_test_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::vector<std::string> names_in(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
-  std::sort(names.begin(), names.end());
-  return names;
-}
 
 // The camera 1 m above the world origin, looking along world x (optical z = world x,
 // optical x = world -y, optical y = world -z).
@@ -83,7 +69,8 @@ cv::Vec3b bgr(const cv::Scalar& c) {
 }
 
 TEST(RenderPng, DrawsTheSsvsWhereTheyAreInBothPanels) {
-  const fs::path dir = scratch("scene");
+  const ScratchDir scratch;
+  const fs::path& dir = scratch.path();
   StageHarness sink("render_png", "{path: out}", dir);
   sink.set_input("obstacles", scene_obstacles(plexus::ObstacleState::real));
   sink.set_input("pose", camera_pose());
@@ -92,7 +79,7 @@ TEST(RenderPng, DrawsTheSsvsWhereTheyAreInBothPanels) {
   sink.finish();
   EXPECT_EQ(sink.results().counters().at("pictures"), 1);
   EXPECT_EQ(std::get<std::string>(sink.results().summaries().at("path")), (dir / "out").string());
-  ASSERT_EQ(names_in(dir / "out"), std::vector<std::string>{"frame_000000.png"})
+  ASSERT_EQ(file_names(dir / "out"), std::vector<std::string>{"frame_000000.png"})
       << "and no temporary file left";
 
   const cv::Mat picture = cv::imread((dir / "out" / "frame_000000.png").string());
@@ -119,7 +106,8 @@ TEST(RenderPng, DrawsTheSsvsWhereTheyAreInBothPanels) {
 }
 
 TEST(RenderPng, PhantomsAreNotFilled) {
-  const fs::path dir = scratch("phantom");
+  const ScratchDir scratch;
+  const fs::path& dir = scratch.path();
   StageHarness sink("render_png", "{path: out}", dir);
   sink.set_input("obstacles", scene_obstacles(plexus::ObstacleState::phantom));
   sink.set_input("pose", camera_pose());
@@ -132,7 +120,8 @@ TEST(RenderPng, PhantomsAreNotFilled) {
 }
 
 TEST(RenderPng, DrawsEveryThirdFrameInNameOrder) {
-  const fs::path dir = scratch("every");
+  const ScratchDir scratch;
+  const fs::path& dir = scratch.path();
   StageHarness sink("render_png", "{every: 3}", dir);
   for (int frame = 0; frame < 8; ++frame) {
     sink.set_input("obstacles", scene_obstacles(plexus::ObstacleState::real));
@@ -141,14 +130,15 @@ TEST(RenderPng, DrawsEveryThirdFrameInNameOrder) {
   }
   sink.finish();
   EXPECT_EQ(sink.results().counters().at("pictures"), 3);
-  EXPECT_EQ(names_in(dir / "pictures"),
+  EXPECT_EQ(file_names(dir / "pictures"),
             (std::vector<std::string>{"frame_000000.png", "frame_000003.png", "frame_000006.png"}))
       << "the default folder is `pictures`";
   fs::remove_all(dir);
 }
 
 TEST(RenderPng, AnOrganizedCloudIsTheBackgroundWhenNoImageIs) {
-  const fs::path dir = scratch("cloud");
+  const ScratchDir scratch;
+  const fs::path& dir = scratch.path();
   auto cloud = std::make_shared<plexus::Cloud>();
   cloud->points = pcl::PointCloud<pcl::PointXYZ>(320, 240);
   for (auto& p : cloud->points) p = pcl::PointXYZ(0, 0, 2);
@@ -179,7 +169,8 @@ TEST(RenderPng, AnOrganizedCloudIsTheBackgroundWhenNoImageIs) {
 }
 
 TEST(RenderPng, ObstaclesOutsideTheWorldFrameAreAnError) {
-  const fs::path dir = scratch("frame");
+  const ScratchDir scratch;
+  const fs::path& dir = scratch.path();
   StageHarness sink("render_png", "{}", dir);
   plexus::Obstacles obstacles = scene_obstacles(plexus::ObstacleState::real);
   obstacles.frame_id = "camera";

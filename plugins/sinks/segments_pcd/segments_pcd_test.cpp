@@ -7,7 +7,6 @@
 #include <vector>
 
 #include <pcl/io/pcd_io.h>
-#include <unistd.h>
 
 #include "plexus/error.hpp"
 #include "plexus/frame_files.hpp"
@@ -21,24 +20,10 @@
 namespace {
 
 namespace fs = std::filesystem;
+using plexus::testing::file_names;
+using plexus::testing::ScratchDir;
 using plexus::testing::StageHarness;
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-
-// A fresh folder for one test's output.
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("segments_pcd_test_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::vector<std::string> names_in(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
-  std::sort(names.begin(), names.end());
-  return names;
-}
 
 // 4 x 3 organized, point 5 NaN.
 std::shared_ptr<const plexus::Cloud> organized_cloud() {
@@ -67,7 +52,8 @@ replay(const fs::path& dir) {
 }
 
 TEST(SegmentsPcd, WritesLabelsOverTheOriginalPointsThatPclReads) {
-  const fs::path dir = scratch("pcl");
+  const ScratchDir scratch;
+  const fs::path& dir = scratch.path();
   const auto cloud = organized_cloud();
   plexus::Clusters clusters;
   clusters.cloud = cloud;
@@ -80,7 +66,7 @@ TEST(SegmentsPcd, WritesLabelsOverTheOriginalPointsThatPclReads) {
   sink.finish();
   EXPECT_EQ(sink.results().counters().at("files"), 1);
   EXPECT_EQ(std::get<std::string>(sink.results().summaries().at("path")), (dir / "out").string());
-  EXPECT_EQ(names_in(dir / "out"), std::vector<std::string>{"frame_000000.pcd"})
+  EXPECT_EQ(file_names(dir / "out"), std::vector<std::string>{"frame_000000.pcd"})
       << "and no temporary file left";
 
   pcl::PointCloud<pcl::PointXYZL> read;
@@ -109,7 +95,8 @@ TEST(SegmentsPcd, WritesLabelsOverTheOriginalPointsThatPclReads) {
 }
 
 TEST(SegmentsPcd, LiftsLabelsThroughVoxelOf) {
-  const fs::path dir = scratch("voxel");
+  const ScratchDir scratch;
+  const fs::path& dir = scratch.path();
   // Two 3 cm blobs of 2 mm points 10 cm apart, and one NaN point.
   auto cloud = std::make_shared<plexus::Cloud>();
   for (int blob = 0; blob < 2; ++blob)
@@ -175,7 +162,8 @@ TEST(SegmentsPcd, LiftsLabelsThroughVoxelOf) {
 }
 
 TEST(SegmentsPcd, NameOrderIsFrameOrder) {
-  const fs::path dir = scratch("order");
+  const ScratchDir scratch;
+  const fs::path& dir = scratch.path();
   {
     StageHarness sink("segments_pcd", "{path: " + (dir / "a" / "b").string() + "}");
     for (int frame = 0; frame < 12; ++frame) {
@@ -194,7 +182,7 @@ TEST(SegmentsPcd, NameOrderIsFrameOrder) {
     }
     EXPECT_EQ(sink.results().counters().at("files"), 12);
   }
-  const std::vector<std::string> names = names_in(dir / "a" / "b");
+  const std::vector<std::string> names = file_names(dir / "a" / "b");
   ASSERT_EQ(names.size(), 12u) << "the nested folder was created";
   EXPECT_EQ(names.front(), "frame_000000.pcd");
   EXPECT_EQ(names.back(), "frame_000011.pcd");
@@ -212,7 +200,8 @@ TEST(SegmentsPcd, NameOrderIsFrameOrder) {
 std::string sink_error(const std::shared_ptr<const plexus::Cloud>& cloud,
                        const plexus::Clusters& clusters,
                        const std::shared_ptr<const plexus::IndexMap>& voxel_of = nullptr) {
-  const fs::path dir = scratch("errors");
+  const ScratchDir scratch;
+  const fs::path& dir = scratch.path();
   std::string message;
   try {
     StageHarness sink("segments_pcd", "{}", dir);
@@ -289,7 +278,8 @@ TEST(SegmentsPcd, NanPointsAreLabelledZero) {
 
 TEST(SegmentsPcd, WriterRefusesMismatchedLabels) {
   plexus::BinaryPcdWriter writer;
-  const fs::path dir = scratch("writer");
+  const ScratchDir scratch;
+  const fs::path& dir = scratch.path();
   const std::vector<std::uint32_t> two = {1, 2}, twelve(12, 0);
   EXPECT_THROW(writer.write(dir / "x.pcd", organized_cloud()->points, &two, "test"),
                plexus::Error);

@@ -11,7 +11,6 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -26,23 +25,8 @@
 namespace {
 
 namespace fs = std::filesystem;
+using plexus::testing::ScratchDir;
 using plexus::testing::StageHarness;
-
-// A fresh empty folder under the system temp folder, removed at the end of the test.
-class TempDir {
- public:
-  explicit TempDir(const std::string& name)
-      : path_(fs::temp_directory_path() /
-              ("plexus_depth_images_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 void write_depth_png(const fs::path& file, std::uint16_t value) {
   ASSERT_TRUE(cv::imwrite(file.string(), cv::Mat(4, 6, CV_16UC1, cv::Scalar(value))));
@@ -166,7 +150,7 @@ TEST(DepthImages, SlambookPosesAlignConsecutiveFrames) {
 }
 
 TEST(DepthImages, TumLayoutAssociatesNearestStamps) {
-  TempDir tmp("tum");
+  ScratchDir tmp;
   fs::create_directories(tmp.path() / "depth");
   fs::create_directories(tmp.path() / "rgb");
   std::ofstream depth_list(tmp.path() / "depth.txt"), rgb_list(tmp.path() / "rgb.txt"),
@@ -227,7 +211,7 @@ TEST(DepthImages, TumLayoutAssociatesNearestStamps) {
 }
 
 TEST(DepthImages, LoopsWithIncreasingStamps) {
-  TempDir tmp("loop");
+  ScratchDir tmp;
   write_depth_png(tmp.path() / "a.png", 1000);
   write_depth_png(tmp.path() / "b.png", 2000);
   StageHarness source("depth_images", "{depth: '" + (tmp.path() / "*.png").string() +
@@ -257,7 +241,7 @@ std::string error_of(const std::string& params) {
 }
 
 TEST(DepthImages, RejectsEightBitAndColourDepth) {
-  TempDir tmp("8bit");
+  ScratchDir tmp;
   ASSERT_TRUE(
       cv::imwrite((tmp.path() / "gray.png").string(), cv::Mat(4, 6, CV_8UC1, cv::Scalar(9))));
   ASSERT_TRUE(
@@ -272,7 +256,7 @@ TEST(DepthImages, RejectsEightBitAndColourDepth) {
 }
 
 TEST(DepthImages, RejectsMismatchedColourCountMissingFilesAndEmptyGlob) {
-  TempDir tmp("errors");
+  ScratchDir tmp;
   write_depth_png(tmp.path() / "d0.png", 1000);
   write_depth_png(tmp.path() / "d1.png", 1000);
   ASSERT_TRUE(cv::imwrite((tmp.path() / "c0.jpg").string(), cv::Mat(4, 6, CV_8UC3)));
@@ -305,7 +289,7 @@ TEST(DepthImages, RejectsMismatchedColourCountMissingFilesAndEmptyGlob) {
 }
 
 TEST(DepthImages, ReadsBothPoseFileForms) {
-  TempDir tmp("poses");
+  ScratchDir tmp;
   std::ofstream(tmp.path() / "tum.txt") << "# tum\n5.0 1 2 3 0 0 0.7071068 0.7071068\n";
   std::ofstream(tmp.path() / "seven.txt") << "1 2 3 0 0 0 1\n\n";
   std::ofstream(tmp.path() / "bad.txt") << "1 2 3 0 0 0 2\n";

@@ -112,15 +112,6 @@ std::size_t expect_same_as_pcl(const fs::path& file) {
 
 class TempDir : public ::testing::Test {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "pcd_sequence_test_XXXXXX").string();
-    ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
   // A copy of the first `bytes` bytes of `file` in the temp dir.
   fs::path truncated_copy(const fs::path& file, std::size_t bytes) {
     const fs::path out = dir_ / ("truncated_" + file.filename().string());
@@ -141,7 +132,8 @@ class TempDir : public ::testing::Test {
   std::string params(const std::string& extra = "") const {
     return "{path: '" + dir_.string() + "'" + (extra.empty() ? "" : ", " + extra) + "}";
   }
-  fs::path dir_;
+  plexus::testing::ScratchDir scratch_;
+  const fs::path dir_ = scratch_.path();
 };
 
 // ---------------------------------------------------------------- the reader against PCL

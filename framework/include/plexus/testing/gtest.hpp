@@ -1,16 +1,30 @@
-// plexus/testing/gtest.hpp — GoogleTest helpers for tests that read ../shared/data.
+// plexus/testing/gtest.hpp — GoogleTest helpers: tests that read ../shared/data, and a
+// scratch folder per test.
 //
 //   TEST(PcdSequence, ReadsLolaRecording) {
 //     PLEXUS_REQUIRE_SHARED_DATA(dir, "lola_recording");
 //     ...use dir (a std::filesystem::path)...
 //   }
 //
-// Skips the test with a message when the folder is absent, and fails it instead when the
-// environment variable CI is "true", so a wrong path cannot turn tests into green skips.
+// PLEXUS_REQUIRE_SHARED_DATA skips the test with a message when the folder is absent, and fails
+// it instead when the environment variable CI is "true", so a wrong path cannot turn tests into
+// green skips.
+//
+//   TEST(CloudPcd, WritesOneFilePerFrame) {
+//     plexus::testing::ScratchDir out;       // a fresh folder, gone when the test ends
+//     ...write into out / "clouds"...
+//     EXPECT_EQ(plexus::testing::file_names(out / "clouds").size(), 3u);
+//   }
 #pragma once
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -25,3 +39,47 @@
     }                                                                                        \
     GTEST_SKIP() << "../shared/data/" << (SUB) << " is absent; skipping";                    \
   }
+
+namespace plexus::testing {
+
+// A fresh, empty folder under the system's temporary folder, named after the running test, the
+// process and `tag` (for a second folder in one test), removed with its contents when the
+// object goes. Tests running in parallel never share one.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& tag = "") {
+    const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = "plexus_";
+    name += test != nullptr ? std::string(test->test_suite_name()) + "." + test->name() : "test";
+    if (!tag.empty()) name += "." + tag;
+    name += "_" + std::to_string(::getpid());
+    path_ = std::filesystem::temp_directory_path() / name;
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::filesystem::path& child) const {
+    return path_ / child;
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// The names of the entries of `dir`, sorted.
+inline std::vector<std::string> file_names(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+}  // namespace plexus::testing
