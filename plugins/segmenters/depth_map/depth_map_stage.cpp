@@ -98,12 +98,8 @@ class DepthMap final : public plexus::Stage {
   void process(plexus::StageContext& ctx) override {
     const auto cloud = ctx.input<plexus::Cloud>("cloud");
     plexus::segmenters::segment_depth_map(cloud->points, options_, workspace_, found_);
-    plexus::Clusters out;
-    out.cloud = cloud;
-    out.indices = std::move(found_.clusters);
-    out.planes = found_.planes;
-    out.frame_id = cloud->frame_id;
-    out.stamp = cloud->stamp;
+    plexus::Clusters out =
+        plexus::Clusters::of(cloud, std::move(found_.clusters), found_.planes);
     ctx.results().record("clusters", static_cast<double>(out.indices.size()));
     ctx.results().record("planes", static_cast<double>(out.planes.size()));
     ctx.output("clusters", std::move(out));

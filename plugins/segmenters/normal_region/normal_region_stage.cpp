@@ -93,12 +93,7 @@ class NormalRegion final : public plexus::Stage {
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
             .count();
-    plexus::Clusters out;
-    out.cloud = cloud;
-    out.indices = found_.objects;
-    out.planes = found_.planes;
-    out.frame_id = cloud->frame_id;
-    out.stamp = cloud->stamp;
+    plexus::Clusters out = plexus::Clusters::of(cloud, found_.objects, found_.planes);
     plexus::Results& r = ctx.results();
     if (found_.finite_points == 0) r.count("frames_without_points");
     r.record("clusters", static_cast<double>(out.indices.size()));

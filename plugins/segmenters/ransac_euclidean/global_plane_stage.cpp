@@ -6,7 +6,6 @@
 #include "global_plane_stage.hpp"
 
 #include <chrono>
-#include <numeric>
 
 #include "euclidean_clustering.hpp"
 #include "plane_removal.hpp"
@@ -18,6 +17,7 @@
 namespace {
 
 using plexus::segmenters::ClusterOptions;
+using plexus::segmenters::milliseconds_since;
 using plexus::segmenters::PlaneRemovalOptions;
 
 // The defaults, chosen on the 12 mosd_learn scenes (original organized camera-frame clouds,
@@ -38,11 +38,6 @@ ClusterOptions default_cluster_options() {
   o.min_points = 100;
   o.max_points = 200000;
   return o;
-}
-
-double milliseconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
 }
 
 class GlobalPlane final : public plexus::Stage {
@@ -83,27 +78,13 @@ class GlobalPlane final : public plexus::Stage {
     const auto plane_start = std::chrono::steady_clock::now();
     plexus::segmenters::remove_planes(cloud->points, planes_, plane_workspace_, planes_found_);
     const double plane_ms = milliseconds_since(plane_start);
-    const std::size_t plane_points = std::accumulate(
-        planes_found_.plane_points.begin(), planes_found_.plane_points.end(), std::size_t{0});
 
     const auto cluster_start = std::chrono::steady_clock::now();
-    plexus::Clusters out;
-    out.indices = plexus::segmenters::euclidean_clusters(cloud->points, planes_found_.remaining,
-                                                         clusters_, &cluster_workspace_);
+    std::vector<std::vector<int>> clusters = plexus::segmenters::euclidean_clusters(
+        cloud->points, planes_found_.remaining, clusters_, &cluster_workspace_);
     const double cluster_ms = milliseconds_since(cluster_start);
-    out.cloud = cloud;
-    out.planes = planes_found_.planes;
-    out.frame_id = cloud->frame_id;
-    out.stamp = cloud->stamp;
-
-    plexus::Results& r = ctx.results();
-    if (planes_found_.remaining.empty() && plane_points == 0) r.count("frames_without_points");
-    r.record("clusters", static_cast<double>(out.indices.size()));
-    r.record("planes", static_cast<double>(out.planes.size()));
-    r.record("plane_points", static_cast<double>(plane_points));
-    r.record("plane_ms", plane_ms);
-    r.record("cluster_ms", cluster_ms);
-    ctx.output("clusters", std::move(out));
+    plexus::segmenters::publish_segmentation(ctx, cloud, planes_found_, std::move(clusters),
+                                             plane_ms, cluster_ms);
   }
 
  private:

@@ -2,7 +2,6 @@
 // removal, then Euclidean clusters) and the plugin's manifest (with global_plane_stage.cpp's
 // global_plane).
 #include <chrono>
-#include <numeric>
 
 #include "euclidean_clustering.hpp"
 #include "global_plane_stage.hpp"
@@ -15,12 +14,8 @@
 namespace {
 
 using plexus::segmenters::ClusterOptions;
+using plexus::segmenters::milliseconds_since;
 using plexus::segmenters::PlaneRemovalOptions;
-
-double milliseconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
 
 class RansacEuclidean final : public plexus::Stage {
  public:
@@ -84,31 +79,15 @@ class RansacEuclidean final : public plexus::Stage {
       plexus::segmenters::remove_planes(cloud->points, planes_, plane_workspace_, planes_found_);
     const double plane_ms = milliseconds_since(plane_start);
     const std::vector<int>& remaining = planes_found_.remaining;
-    const std::size_t plane_points = std::accumulate(
-        planes_found_.plane_points.begin(), planes_found_.plane_points.end(), std::size_t{0});
-    const bool no_points = remaining.empty() && plane_points == 0;
 
     const auto cluster_start = std::chrono::steady_clock::now();
-    plexus::Clusters out;
-    out.indices = use_pcl_ ? plexus::segmenters::euclidean_clusters_pcl(points, remaining,
-                                                                        clusters_)
-                           : plexus::segmenters::euclidean_clusters(cloud->points, remaining,
-                                                                    clusters_, &cluster_workspace_);
+    std::vector<std::vector<int>> clusters =
+        use_pcl_ ? plexus::segmenters::euclidean_clusters_pcl(points, remaining, clusters_)
+                 : plexus::segmenters::euclidean_clusters(cloud->points, remaining, clusters_,
+                                                          &cluster_workspace_);
     const double cluster_ms = milliseconds_since(cluster_start);
-
-    out.cloud = cloud;
-    out.planes = planes_found_.planes;
-    out.frame_id = cloud->frame_id;
-    out.stamp = cloud->stamp;
-
-    plexus::Results& r = ctx.results();
-    if (no_points) r.count("frames_without_points");
-    r.record("clusters", static_cast<double>(out.indices.size()));
-    r.record("planes", static_cast<double>(out.planes.size()));
-    r.record("plane_points", static_cast<double>(plane_points));
-    r.record("plane_ms", plane_ms);
-    r.record("cluster_ms", cluster_ms);
-    ctx.output("clusters", std::move(out));
+    plexus::segmenters::publish_segmentation(ctx, cloud, planes_found_, std::move(clusters),
+                                             plane_ms, cluster_ms);
   }
 
  private:

@@ -2,12 +2,14 @@
 #include "segmenter_params.hpp"
 
 #include <cstdint>
+#include <numeric>
 #include <sstream>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "plexus/error.hpp"
+#include "plexus/types/clusters.hpp"
 
 namespace plexus::segmenters {
 
@@ -100,6 +102,23 @@ void read_cluster_params(const plexus::Params& p, ClusterOptions& options) {
       << options.min_points << "): every cluster would be dropped";
     throw plexus::ParamError("max_points", m.str());
   }
+}
+
+void publish_segmentation(plexus::StageContext& ctx, std::shared_ptr<const plexus::Cloud> cloud,
+                          const PlaneRemovalResult& planes,
+                          std::vector<std::vector<int>> clusters, double plane_ms,
+                          double cluster_ms) {
+  const std::size_t plane_points =
+      std::accumulate(planes.plane_points.begin(), planes.plane_points.end(), std::size_t{0});
+  plexus::Results& r = ctx.results();
+  if (planes.remaining.empty() && plane_points == 0) r.count("frames_without_points");
+  r.record("clusters", static_cast<double>(clusters.size()));
+  r.record("planes", static_cast<double>(planes.planes.size()));
+  r.record("plane_points", static_cast<double>(plane_points));
+  r.record("plane_ms", plane_ms);
+  r.record("cluster_ms", cluster_ms);
+  ctx.output("clusters",
+             plexus::Clusters::of(std::move(cloud), std::move(clusters), planes.planes));
 }
 
 }  // namespace plexus::segmenters

@@ -1,5 +1,6 @@
-// segmenter_params.hpp — the parameters ransac_euclidean and global_plane share, declared and
-// read in one place so that both stage types have the same names, ranges and checks.
+// segmenter_params.hpp — the parameters and the output ransac_euclidean and global_plane share,
+// declared, read and published in one place so that both stage types have the same names,
+// ranges, checks and results.
 //
 //   plexus::ContractBuilder b("global_plane", plexus::StageKind::segmenter);
 //   const PlaneRemovalOptions planes;
@@ -10,14 +11,21 @@
 //   ...
 //   read_plane_params(params, planes_);         // in configure(): all but min_plane_fraction
 //   read_cluster_params(params, clusters_);     //   and max_planes, which stay the stage's own
+//   ...
+//   publish_segmentation(ctx, cloud, planes_found_, std::move(clusters), plane_ms, cluster_ms);
 #pragma once
 
+#include <chrono>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "euclidean_clustering.hpp"
 #include "plane_removal.hpp"
 #include "plexus/contract.hpp"
 #include "plexus/params.hpp"
+#include "plexus/stage.hpp"
+#include "plexus/types/cloud.hpp"
 
 namespace plexus::segmenters {
 
@@ -39,5 +47,19 @@ void read_plane_params(const plexus::Params& params, PlaneRemovalOptions& option
 // Reads tolerance, min_points and max_points; throws plexus::ParamError when max_points is
 // below min_points.
 void read_cluster_params(const plexus::Params& params, ClusterOptions& options);
+
+// Wall-clock milliseconds since `start`, for the plane_ms and cluster_ms results.
+inline double milliseconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+// Outputs `clusters` of `cloud` with the removed planes on port "clusters", and records the
+// results both stages publish per frame: clusters, planes, plane_points, plane_ms, cluster_ms,
+// and the count frames_without_points (a cloud without finite points).
+void publish_segmentation(plexus::StageContext& ctx, std::shared_ptr<const plexus::Cloud> cloud,
+                          const PlaneRemovalResult& planes,
+                          std::vector<std::vector<int>> clusters, double plane_ms,
+                          double cluster_ms);
 
 }  // namespace plexus::segmenters

@@ -11,6 +11,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "plexus/port_type.hpp"
@@ -19,6 +20,18 @@
 namespace plexus {
 
 struct Clusters {
+  // A segmentation of `cloud`, in the cloud's frame and at its stamp.
+  static Clusters of(std::shared_ptr<const Cloud> cloud, std::vector<std::vector<int>> indices,
+                     std::vector<std::array<double, 4>> planes = {}) {
+    Clusters c;
+    c.frame_id = cloud->frame_id;
+    c.stamp = cloud->stamp;
+    c.cloud = std::move(cloud);
+    c.indices = std::move(indices);
+    c.planes = std::move(planes);
+    return c;
+  }
+
   std::shared_ptr<const Cloud> cloud;
   std::vector<std::vector<int>> indices;
   std::vector<std::array<double, 4>> planes;
