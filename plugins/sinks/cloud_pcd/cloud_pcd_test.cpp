@@ -74,7 +74,6 @@ TEST(CloudPcd, WritesOrganizedCloudsWithNaNInFrameOrder) {
               0);
     expect_same_points(read, clouds[static_cast<std::size_t>(frame)]->points);
   }
-  fs::remove_all(dir);
 }
 
 TEST(CloudPcd, WritesAWorldFrameUnorganizedCloud) {
@@ -93,7 +92,6 @@ TEST(CloudPcd, WritesAWorldFrameUnorganizedCloud) {
   ASSERT_EQ(pcl::io::loadPCDFile((dir / "clouds" / "frame_000000.pcd").string(), read), 0)
       << "the default folder is `clouds`";
   expect_same_points(read, cloud->points);
-  fs::remove_all(dir);
 }
 
 TEST(CloudPcd, AnUnwritableFolderIsAnError) {
@@ -103,7 +101,6 @@ TEST(CloudPcd, AnUnwritableFolderIsAnError) {
   ASSERT_NE(f, nullptr);
   std::fclose(f);
   EXPECT_THROW(StageHarness("cloud_pcd", "{path: file/sub}", dir), plexus::Error);
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -162,42 +162,63 @@ void label(cv::Mat& image, const std::string& text, cv::Point at, const cv::Scal
   cv::putText(image, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.5, colour, 1, cv::LINE_AA);
 }
 
+Eigen::Vector2d project(const PinholeIntrinsics& k, const Eigen::Vector3d& camera) {
+  return Eigen::Vector2d(k.fx * camera.x() / camera.z() + k.cx,
+                         k.fy * camera.y() / camera.z() + k.cy);
+}
+
+// The convex hull of `points`, as integer pixels in order around it.
+std::vector<cv::Point> hull_pixels(const std::vector<Eigen::Vector2d>& points) {
+  std::vector<cv::Point2f> in;
+  in.reserve(points.size());
+  for (const Eigen::Vector2d& p : points)
+    in.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+  std::vector<cv::Point2f> hull;
+  cv::convexHull(in, hull);
+  std::vector<cv::Point> out;
+  out.reserve(hull.size());
+  for (const cv::Point2f& p : hull) out.push_back(to_pixel(Eigen::Vector2d(p.x, p.y)));
+  return out;
+}
+
 void draw_camera_panel(cv::Mat& panel, const Scene& scene, const PinholeIntrinsics& k) {
   if (!(k.fx > 0 && k.fy > 0))
     throw plexus::Error("render_png: the intrinsics' fx and fy must be positive");
   const Eigen::Isometry3d sensor_from_world = scene.pose.world_from_sensor.inverse();
-  constexpr double kNear = 0.05;  // metres: SSVs closer (or behind) are not drawn
-  auto project = [&](const Eigen::Vector3d& camera) {
-    return Eigen::Vector2d(k.fx * camera.x() / camera.z() + k.cx,
-                           k.fy * camera.y() / camera.z() + k.cy);
-  };
+  constexpr double kNear = 0.05;  // metres: SSVs reaching closer (or behind) are not drawn
+  constexpr int kOutlineSteps = 48;
   for (const Obstacle& o : scene.obstacles.objects) {
     const cv::Scalar colour = id_colour(o.id);
     const cv::Scalar drawn = o.state == ObstacleState::real ? colour : lighter(colour);
     bool labelled = false;
-    auto name_it = [&](const Eigen::Vector2d& at, double r) {
+    auto name_it = [&](const std::vector<cv::Point>& outline) {
       if (labelled) return;
-      label(panel, std::to_string(o.id), to_pixel(at + Eigen::Vector2d(r + 3, -r)), drawn);
+      const cv::Rect box = cv::boundingRect(outline);
+      label(panel, std::to_string(o.id), cv::Point(box.x + box.width + 3, box.y + 12), drawn);
       labelled = true;
     };
     for (const PointSsv& s : o.point_ssvs) {
       const Eigen::Vector3d c = sensor_from_world * s.center;
-      if (c.z() < kNear) continue;
-      const Eigen::Vector2d centre = project(c);
-      const double r = k.fx * s.radius / c.z();
-      draw_outline(panel, capsule_outline(centre, r, centre, r), o.state, colour);
-      cv::circle(panel, to_pixel(centre), 3, drawn, cv::FILLED, cv::LINE_8);
-      name_it(centre, r);
+      const std::vector<Eigen::Vector2d> ball = ball_outline(c, s.radius, k, kNear, kOutlineSteps);
+      if (ball.empty()) continue;
+      const std::vector<cv::Point> outline = hull_pixels(ball);
+      draw_outline(panel, outline, o.state, colour);
+      cv::circle(panel, to_pixel(project(k, c)), 3, drawn, cv::FILLED, cv::LINE_8);
+      name_it(outline);
     }
+    // A line-SSV is the convex hull of its two end balls, and the image of a convex hull is
+    // the hull of the images: the outline is exact too.
     for (const LineSsv& s : o.line_ssvs) {
       const Eigen::Vector3d c1 = sensor_from_world * s.p1;
       const Eigen::Vector3d c2 = sensor_from_world * s.p2;
-      if (c1.z() < kNear || c2.z() < kNear) continue;
-      const Eigen::Vector2d e1 = project(c1), e2 = project(c2);
-      const double r1 = k.fx * s.radius / c1.z(), r2 = k.fx * s.radius / c2.z();
-      draw_outline(panel, capsule_outline(e1, r1, e2, r2), o.state, colour);
-      cv::line(panel, to_pixel(e1), to_pixel(e2), drawn, 1, cv::LINE_AA);
-      name_it(e1, r1);
+      std::vector<Eigen::Vector2d> ends = ball_outline(c1, s.radius, k, kNear, kOutlineSteps);
+      const std::vector<Eigen::Vector2d> end2 = ball_outline(c2, s.radius, k, kNear, kOutlineSteps);
+      if (ends.empty() || end2.empty()) continue;
+      ends.insert(ends.end(), end2.begin(), end2.end());
+      const std::vector<cv::Point> outline = hull_pixels(ends);
+      draw_outline(panel, outline, o.state, colour);
+      cv::line(panel, to_pixel(project(k, c1)), to_pixel(project(k, c2)), drawn, 1, cv::LINE_AA);
+      name_it(outline);
     }
   }
 }
@@ -338,6 +359,29 @@ cv::Scalar id_colour(std::int64_t id) {
   cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
   const cv::Vec3b c = bgr.at<cv::Vec3b>(0, 0);
   return cv::Scalar(c[0], c[1], c[2]);
+}
+
+std::vector<Eigen::Vector2d> ball_outline(const Eigen::Vector3d& centre, double radius,
+                                          const PinholeIntrinsics& k, double near, int steps) {
+  const double d2 = centre.squaredNorm();
+  if (!(d2 > radius * radius) || steps < 3) return {};
+  // The cone of sight touches the ball on a circle around the line of sight to its centre:
+  // at distance (d^2 - r^2) / d from the camera, radius r sqrt(d^2 - r^2) / d.
+  const double d = std::sqrt(d2);
+  const Eigen::Vector3d axis = centre / d;
+  const Eigen::Vector3d circle_centre = centre * (1.0 - radius * radius / d2);
+  const double circle_radius = radius * std::sqrt(d2 - radius * radius) / d;
+  const Eigen::Vector3d u = axis.unitOrthogonal();
+  const Eigen::Vector3d v = axis.cross(u);
+  std::vector<Eigen::Vector2d> outline;
+  outline.reserve(static_cast<std::size_t>(steps));
+  for (int i = 0; i < steps; ++i) {
+    const double t = 2.0 * kPi * i / steps;
+    const Eigen::Vector3d p = circle_centre + circle_radius * (std::cos(t) * u + std::sin(t) * v);
+    if (p.z() < near) return {};
+    outline.push_back(project(k, p));
+  }
+  return outline;
 }
 
 cv::Mat render(const Scene& scene, const Options& options) {

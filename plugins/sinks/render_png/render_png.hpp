@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
@@ -48,6 +49,14 @@ cv::Scalar id_colour(std::int64_t id);
 // The picture (CV_8UC3): left panel, then the top view. Throws plexus::Error for inputs in
 // the wrong frame, images of the wrong type, or a cloud background that is not organized.
 cv::Mat render(const Scene& scene, const Options& options);
+
+// The outline, in pixels, of a ball (centre in the camera frame, metres) seen through the
+// pinhole `k`: the image of the circle where the camera's cone of sight touches the ball,
+// `steps` points around. It is an ellipse, longer along the line from the principal point,
+// not the circle of radius fx r / z. Empty when the camera is inside the ball or any point of
+// that circle is less than `near` metres in front of the camera (its image would be unbounded).
+std::vector<Eigen::Vector2d> ball_outline(const Eigen::Vector3d& centre, double radius,
+                                          const PinholeIntrinsics& k, double near, int steps);
 
 // Writes `picture` to `file` through a temporary file beside it and a rename, so the file is
 // complete or absent. Throws plexus::Error naming the file when that fails.

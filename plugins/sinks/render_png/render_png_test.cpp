@@ -102,7 +102,6 @@ TEST(RenderPng, DrawsTheSsvsWhereTheyAreInBothPanels) {
     for (int u = 470; u < 640; ++u)
       if (cv::norm(picture.at<cv::Vec3b>(v, u), colour4, cv::NORM_L1) < 30) ++near4;
   EXPECT_GT(near4, 50);
-  fs::remove_all(dir);
 }
 
 TEST(RenderPng, PhantomsAreNotFilled) {
@@ -116,7 +115,6 @@ TEST(RenderPng, PhantomsAreNotFilled) {
   ASSERT_FALSE(picture.empty());
   EXPECT_EQ(picture.cols, 640 + 480) << "no image: the left panel from cx, cy";
   EXPECT_NE(picture.at<cv::Vec3b>(80, 640 + 200), bgr(plexus::render_png::id_colour(3)));
-  fs::remove_all(dir);
 }
 
 TEST(RenderPng, DrawsEveryThirdFrameInNameOrder) {
@@ -133,7 +131,6 @@ TEST(RenderPng, DrawsEveryThirdFrameInNameOrder) {
   EXPECT_EQ(file_names(dir / "pictures"),
             (std::vector<std::string>{"frame_000000.png", "frame_000003.png", "frame_000006.png"}))
       << "the default folder is `pictures`";
-  fs::remove_all(dir);
 }
 
 TEST(RenderPng, AnOrganizedCloudIsTheBackgroundWhenNoImageIs) {
@@ -165,7 +162,6 @@ TEST(RenderPng, AnOrganizedCloudIsTheBackgroundWhenNoImageIs) {
   sink.set_input("pose", camera_pose());
   sink.set_input<plexus::Cloud>("cloud", flat);
   EXPECT_THROW(sink.run(), plexus::Error) << "an unorganized cloud has no picture";
-  fs::remove_all(dir);
 }
 
 TEST(RenderPng, ObstaclesOutsideTheWorldFrameAreAnError) {
@@ -177,7 +173,35 @@ TEST(RenderPng, ObstaclesOutsideTheWorldFrameAreAnError) {
   sink.set_input("obstacles", obstacles);
   sink.set_input("pose", camera_pose());
   EXPECT_THROW(sink.run(), plexus::Error);
-  fs::remove_all(dir);
 }
 
 }  // namespace
+
+// Every outline point's ray of sight just touches the ball: its distance from the ball's
+// centre is the radius. The ball is off the optical axis, so its image is an ellipse stretched
+// away from the principal point, not the circle of radius fx r / z.
+TEST(RenderPngBallOutline, EveryRayOfTheOutlineTouchesTheBall) {
+  const plexus::PinholeIntrinsics k{525, 500, 319.5, 239.5};
+  const Eigen::Vector3d centre(1.2, -0.5, 2.5);
+  const double radius = 0.3;
+  const auto outline = plexus::render_png::ball_outline(centre, radius, k, 0.05, 64);
+  ASSERT_EQ(outline.size(), 64u);
+  const Eigen::Vector2d middle(k.fx * centre.x() / centre.z() + k.cx,
+                               k.fy * centre.y() / centre.z() + k.cy);
+  double nearest = 1e9, farthest = 0;
+  for (const Eigen::Vector2d& p : outline) {
+    const Eigen::Vector3d ray =
+        Eigen::Vector3d((p.x() - k.cx) / k.fx, (p.y() - k.cy) / k.fy, 1.0).normalized();
+    EXPECT_NEAR((centre - centre.dot(ray) * ray).norm(), radius, 1e-9);
+    nearest = std::min(nearest, (p - middle).norm());
+    farthest = std::max(farthest, (p - middle).norm());
+  }
+  EXPECT_GT(farthest / nearest, 1.1) << "an ellipse, longer along the line from the centre";
+}
+
+TEST(RenderPngBallOutline, NothingWhenTheCameraIsInsideOrTheBallReachesBehindIt) {
+  const plexus::PinholeIntrinsics k{525, 525, 319.5, 239.5};
+  EXPECT_TRUE(plexus::render_png::ball_outline({0.1, 0, 0.2}, 0.5, k, 0.05, 32).empty());
+  EXPECT_TRUE(plexus::render_png::ball_outline({1.0, 0, 0.1}, 0.3, k, 0.05, 32).empty());
+  EXPECT_EQ(plexus::render_png::ball_outline({0, 0, 2.0}, 0.3, k, 0.05, 32).size(), 32u);
+}

@@ -91,7 +91,6 @@ TEST(SegmentsPcd, WritesLabelsOverTheOriginalPointsThatPclReads) {
   EXPECT_EQ(frames[0].second->values, expected);
   EXPECT_EQ(frames[0].first->points.width, 4u);
   EXPECT_EQ(frames[0].first->points.height, 3u);
-  fs::remove_all(dir);
 }
 
 TEST(SegmentsPcd, LiftsLabelsThroughVoxelOf) {
@@ -158,7 +157,6 @@ TEST(SegmentsPcd, LiftsLabelsThroughVoxelOf) {
   ASSERT_EQ(pcl::io::loadPCDFile((dir / "lifted" / "frame_000000.pcd").string(), read), 0);
   ASSERT_EQ(read.size(), cloud->size());
   for (std::size_t i = 0; i < read.size(); ++i) EXPECT_EQ(read[i].label, expected[i]) << i;
-  fs::remove_all(dir);
 }
 
 TEST(SegmentsPcd, NameOrderIsFrameOrder) {
@@ -194,7 +192,6 @@ TEST(SegmentsPcd, NameOrderIsFrameOrder) {
     EXPECT_EQ(frames[k].second->values, std::vector<std::uint32_t>(k + 1, 1u));
   }
   EXPECT_EQ(plexus::frame_file_name(123456, "pcd"), "frame_123456.pcd");
-  fs::remove_all(dir);
 }
 
 std::string sink_error(const std::shared_ptr<const plexus::Cloud>& cloud,
@@ -213,7 +210,6 @@ std::string sink_error(const std::shared_ptr<const plexus::Cloud>& cloud,
     message = e.what();
   }
   EXPECT_TRUE(!message.empty() || fs::exists(dir / "segments" / "frame_000000.pcd"));
-  fs::remove_all(dir);
   return message;
 }
 
@@ -286,7 +282,6 @@ TEST(SegmentsPcd, WriterRefusesMismatchedLabels) {
   EXPECT_FALSE(fs::exists(dir / "x.pcd"));
   EXPECT_THROW(writer.write(dir / "missing" / "x.pcd", organized_cloud()->points, &twelve, "test"),
                plexus::Error);
-  fs::remove_all(dir);
 }
 
 }  // namespace
