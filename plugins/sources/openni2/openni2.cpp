@@ -307,6 +307,10 @@ void OpenNI2Source::process(plexus::StageContext& ctx) {
   if (!device_) throw plexus::Error("openni2: process() after finish()");
   Device& dev = *device_;
   if (dev.recording && dev.depth_frames_read >= dev.depth_frames_total) {
+    // Closed here, on the tick after the last frame, rather than in finish(): the player thread
+    // spins after a file's end, and closing takes PlayedFile's 50 ms pause, which would
+    // otherwise land on the last frame.
+    dev.close();
     ctx.end_of_stream();
     return;
   }
@@ -351,9 +355,6 @@ void OpenNI2Source::process(plexus::StageContext& ctx) {
     ++dev.color_frames_sent;
   }
   ctx.results().count("frames");
-  // After its last frame a file's player thread spins until the device closes: close now
-  // rather than when the pipeline finishes.
-  if (dev.recording && dev.depth_frames_read >= dev.depth_frames_total) dev.close();
 }
 
 void OpenNI2Source::finish(plexus::Results& results) {

@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,6 +40,11 @@ class OpenNI2Test : public ::testing::Test {
 
 std::string file_params(const std::filesystem::path& file, const std::string& extra = "") {
   return "{file: '" + file.string() + "'" + extra + "}";
+}
+
+std::string slurp(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 double median_nonzero_metres(const plexus::DepthImage& d) {
@@ -216,6 +223,28 @@ TEST_F(OpenNI2Test, PlayedFileIsNotAnAttachedDevice) {
 TEST_F(OpenNI2Test, MissingFileIsParamError) {
   EXPECT_THROW(StageHarness("openni2", "{file: /nonexistent/recording.oni}"),
                plexus::ParamError);
+}
+
+// A recording cut short (a copy stopped mid-way) and a file that is no recording are errors at
+// configure naming the file, not a hang waiting for frames that never come.
+TEST_F(OpenNI2Test, TruncatedOrForeignFileIsParamError) {
+  PLEXUS_REQUIRE_SHARED_DATA(dir, "kinect_oni");
+  const plexus::testing::ScratchDir scratch;
+  const std::string whole = slurp(dir / "test.oni");
+  std::ofstream(scratch / "cut.oni", std::ios::binary) << whole.substr(0, whole.size() / 2);
+  std::ofstream(scratch / "text.oni") << "not a recording\n";
+  for (const char* name : {"cut.oni", "text.oni"}) {
+    SCOPED_TRACE(name);
+    try {
+      StageHarness camera("openni2", file_params(scratch / name));
+      FAIL() << "configure accepted " << name;
+    } catch (const plexus::ParamError& e) {
+      EXPECT_EQ(e.param(), "file");
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("whole .oni recording"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST_F(OpenNI2Test, UnknownDeviceUriFailsQuickly) {

@@ -31,6 +31,13 @@ std::set<std::string>& played_files() {
   return *files;
 }
 
+// OpenNI2's extended error without the tabs and newlines it wraps around it.
+std::string trimmed(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return {};
+  return text.substr(first, text.find_last_not_of(" \t\r\n") - first + 1);
+}
+
 }  // namespace
 
 void ensure_openni_initialized() {
@@ -62,14 +69,16 @@ PlayedFile::PlayedFile(const std::string& path) : path_(path) {
   }
   ensure_openni_initialized();
   if (device_.open(path.c_str()) != openni::STATUS_OK) {
-    const std::string why = openni::OpenNI::getExtendedError();
+    const std::string why = trimmed(openni::OpenNI::getExtendedError());
     std::lock_guard<std::mutex> lock(played_files_mutex());
     played_files().erase(key_);
     throw plexus::ParamError(
-        "file", "openni2: cannot open '" + path + "': " + why +
-                    " (OpenNI2 plays files through its driver libOniFile.so, looked up in "
-                    "OpenNI2/Drivers beside libOpenNI2.so or [Drivers] Repository in "
-                    "OpenNI.ini)");
+        "file", "openni2: OpenNI2 cannot open '" + path + "'" +
+                    (why.empty() ? std::string() : " (" + why + ")") +
+                    "; is it a whole .oni recording? A truncated one cannot be opened. OpenNI2 "
+                    "plays files through its driver libOniFile.so, looked up in "
+                    "OpenNI2/Drivers beside libOpenNI2.so or at [Drivers] Repository in "
+                    "OpenNI.ini");
   }
   open_ = true;
   openni::PlaybackControl* playback = device_.getPlaybackControl();
