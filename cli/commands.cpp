@@ -94,7 +94,7 @@ const char* kRunHelp =
     "  --stats FILE     write timings and results as JSON\n"
     "  --quiet          no progress line and no table\n"
     "\n"
-    "Ctrl-C stops after the current frame: sinks flush, stats are written, exit code 0.\n"
+    "Ctrl-C stops after the current frame: sinks flush, stats are written, exit code 130.\n"
     "A second Ctrl-C ends the process at once.\n";
 
 std::string versions_json(const PluginRegistry& registry, const ValidatedPipeline& pipeline) {
@@ -194,7 +194,8 @@ int run_command(const GlobalOptions& global, const std::vector<std::string>& raw
     print_run_summary(std::cout, *report);
     std::cout << "\noutput: " << pipeline->output_dir.string() << "\n";
   }
-  return report->failure.empty() ? 0 : 1;
+  if (!report->failure.empty()) return 1;
+  return report->interrupted ? kExitInterrupted : 0;
 }
 
 int validate_command(const GlobalOptions& global, const std::vector<std::string>& raw) {

@@ -19,6 +19,10 @@
 
 namespace plexus::cli {
 
+// The exit code of a run stopped by Ctrl-C after flushing its sinks: 128 + SIGINT, as a shell
+// reports a process the signal ended, so `plexus run … && next` does not go on.
+constexpr int kExitInterrupted = 130;
+
 struct GlobalOptions {
   std::vector<std::filesystem::path> plugin_paths;
 };

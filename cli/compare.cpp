@@ -31,7 +31,8 @@ const char* kCompareHelp =
     "upstream of it that feed no other evaluator (sources excluded). Prints one row per\n"
     "branch — segmenter, mean F1 (per frame), pooled F1, precision, recall, over- and\n"
     "under-segmented counts, median and p95 ms per frame of the branch — and writes\n"
-    "DIR/report.md, report.csv, report.json and chart.png (F1 against time per frame).\n";
+    "DIR/report.md, report.csv, report.json and chart.png (F1 against time per frame).\n"
+    "Ctrl-C stops after the current frame and reports the frames done (exit code 130).\n";
 
 struct BranchRow {
   std::string branch;     // the segmenter stage's id
@@ -243,6 +244,7 @@ int compare_command(const GlobalOptions& global, const std::vector<std::string>&
   nlohmann::json j;
   j["pipeline"] = pipeline->config.file.string();
   j["frames"] = report->frames;
+  j["interrupted"] = report->interrupted;
   j["branches"] = nlohmann::json::array();
   for (const auto& r : rows)
     j["branches"].push_back({{"branch", r.branch}, {"segmenter", r.segmenter},
@@ -260,8 +262,9 @@ int compare_command(const GlobalOptions& global, const std::vector<std::string>&
   write_file(dir / "report.csv", csv);
   std::ostringstream md;
   md << "# Segmenter comparison: " << pipeline_name(pipeline->config) << "\n\n"
-     << report->frames << " frames of `" << pipeline->config.file.string()
-     << "`, one thread. Quality from each branch's segmentation_eval stage; time per frame of "
+     << report->frames << " frames of `" << pipeline->config.file.string() << "`"
+     << (report->interrupted ? " (stopped by Ctrl-C before the sources ended)" : "")
+     << ", one thread. Quality from each branch's segmentation_eval stage; time per frame of "
         "the stages that belong to that branch alone.\n\n"
      << markdown_table(t) << "\n![F1 against time per frame](chart.png)\n\nBranch stages:\n\n";
   for (const auto& r : rows) {
@@ -272,7 +275,7 @@ int compare_command(const GlobalOptions& global, const std::vector<std::string>&
   write_file(dir / "report.md", md.str());
   write_chart(dir / "chart.png", rows);
   if (!quiet) std::cout << "\nreport: " << (dir / "report.md").string() << "\n";
-  return 0;
+  return report->interrupted ? kExitInterrupted : 0;
 }
 
 }  // namespace plexus::cli

@@ -4,8 +4,8 @@
 //   plexus validate pipelines/lola.yaml
 //   plexus describe voxel_grid --markdown
 //
-// Exit codes: 0 success, 1 invalid pipeline or run-time failure, 2 usage error. Errors go to
-// stderr, results to stdout.
+// Exit codes: 0 success, 1 invalid pipeline or run-time failure, 2 usage error, 130 a run or
+// compare stopped by Ctrl-C (its outputs still written). Errors go to stderr, results to stdout.
 #include <malloc.h>
 
 #include <csignal>

@@ -195,7 +195,7 @@ TEST_F(CliTest, CtrlCStopsAfterTheCurrentFrameAndStillWritesEverything) {
   ::kill(p.pid, SIGINT);
   auto r = wait_process(p);
   EXPECT_EQ(r.signal, 0);
-  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.exit_code, 130) << "128 + SIGINT, so scripts can tell\n" << r.err;
   EXPECT_NE(r.err.find("stopped by Ctrl-C after"), std::string::npos) << r.err;
   const auto j = nlohmann::json::parse(slurp(stats));
   const int frames = j["frames"];
@@ -324,6 +324,31 @@ TEST_F(CliTest, CompareScoresAndTimesEachBranch) {
   EXPECT_EQ(no_eval.exit_code, 1);
   EXPECT_NE(no_eval.err.find("the pipeline has no segmentation_eval stage"), std::string::npos)
       << no_eval.err;
+}
+
+// Ctrl-C during a comparison still writes the report, of the frames done, says so, and exits
+// with 130 like an interrupted run.
+TEST_F(CliTest, CtrlCDuringCompareReportsTheFramesDone) {
+  const fs::path out = dir_ / "report";
+  Process p = start_process(
+      {kExe, "compare",
+       (kSource / "tests" / "e2e" / "pipelines" / "compare_two_tolerances.yaml").string(),
+       "--out", out.string(), "--quiet", "--set", "frames=100000", "--set",
+       "source.frames=100000"},
+      {});
+  for (int i = 0; i < 1000 && !fs::exists(out / "versions.json"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ::kill(p.pid, SIGINT);
+  auto r = wait_process(p);
+  EXPECT_EQ(r.signal, 0);
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  const auto j = nlohmann::json::parse(slurp(out / "report.json"));
+  EXPECT_EQ(j["interrupted"], true);
+  EXPECT_GT(j["frames"].get<int>(), 0);
+  EXPECT_LT(j["frames"].get<int>(), 100000);
+  EXPECT_EQ(j["branches"].size(), 2u);
+  EXPECT_NE(slurp(out / "report.md").find("stopped by Ctrl-C"), std::string::npos);
 }
 
 // The A/B pipeline on the 12 mOSD scenes: every branch keeps the quality measured when its
