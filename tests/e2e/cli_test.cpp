@@ -219,6 +219,28 @@ TEST_F(CliTest, ARunTimeErrorExitsWithOneNamingPipelineStageTypeAndFrame) {
             std::string::npos) << r.err;
 }
 
+// A stage whose factory throws and one whose configure() refuses a parameter are both reported,
+// at their places in the file, and the run does not start.
+TEST_F(CliTest, AFailingFactoryAndAFailingConfigureAreReportedTogether) {
+  const auto file = write("broken.yaml",
+                          "pipeline: broken\n"
+                          "stages:\n"
+                          "  cam: { use: throws_when_made }\n"
+                          "  f: { use: fail_on, params: { must_exist: nowhere.txt }, inputs: { value: cam.value } }\n"
+                          "  sink: { use: text_sink, inputs: { value: f.value } }\n");
+  auto r = plexus_t({"run", file.string(), "--out", (dir_ / "o").string(), "--stats",
+                     (dir_ / "stats.json").string(), "--quiet"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.signal, 0);
+  EXPECT_NE(r.err.find(file.string() + ":3:3: error: stage 'cam' (throws_when_made): no sensor "
+                       "on this bus"),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(file.string() + ":4:44: error: stage 'f' (fail_on): parameter "
+                       "'must_exist': no such file"),
+            std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "stats.json")) << "no frame ran";
+}
+
 TEST_F(CliTest, AMissingTypeNamesTheLibrariesThatFailedToLoad) {
   auto r = plexus({"--plugin-path", kBadPlugins, "validate", kFourBranches.string()},
                   {"PLEXUS_PLUGIN_PATH"});
@@ -245,7 +267,7 @@ TEST_F(CliTest, PluginsListsLibrariesAndWarnsAboutFailures) {
   ASSERT_NE(test_stages, nullptr) << r.out;
   EXPECT_EQ((*test_stages)["version"], "1.2.3");
   EXPECT_EQ((*test_stages)["port_types"][0], "TestValue");
-  EXPECT_EQ((*test_stages)["stages"].size(), 6u);
+  EXPECT_EQ((*test_stages)["stages"].size(), 7u);
   EXPECT_EQ(j["failures"].size(), 4u);
   EXPECT_NE(r.err.find("warning: "), std::string::npos);
   EXPECT_NE(r.err.find("refused: stage type 'accumulate' is already provided by"),

@@ -130,6 +130,19 @@ class FailOn final : public plexus::Stage {
   std::vector<std::int64_t> frames_;
 };
 
+// A stage whose factory fails, as a driver stage's might when its library finds no hardware.
+class ThrowsWhenMade final : public plexus::Stage {
+ public:
+  ThrowsWhenMade() { throw plexus::Error("no sensor on this bus"); }
+  static plexus::StageContract contract() {
+    return ContractBuilder("throws_when_made", StageKind::source)
+        .doc("Throws from its constructor: the plugin factory fails.")
+        .output<TestValue>("value", "never produced")
+        .build();
+  }
+  void process(plexus::StageContext&) override {}
+};
+
 class TextSink final : public plexus::Stage {
  public:
   static plexus::StageContract contract() {
@@ -164,7 +177,7 @@ class TextSink final : public plexus::Stage {
 plexus::PluginManifest manifest() {
   plexus::PluginManifest m("test_stages", "1.2.3");
   m.stage<CounterSource>().stage<Accumulate>().stage<Add>().stage<EveryOther>().stage<FailOn>()
-      .stage<TextSink>();
+      .stage<TextSink>().stage<ThrowsWhenMade>();
   m.port_type<TestValue>("an integer, for the framework's tests");
   return m;
 }

@@ -442,6 +442,24 @@ TEST(UdpObstacles, NanOrNegativeRadiusSendsNothingOfTheFrame) {
   EXPECT_EQ(sink.results().counters().count("sends"), 0u);
 }
 
+// A send the system refuses is an error naming the destination and the reason: here the
+// broadcast address, which needs SO_BROADCAST (the sink never sets it), so sendto(2) fails
+// (EACCES; ENETUNREACH on a machine without a network route).
+TEST(UdpObstacles, AFailedSendIsAnErrorNamingTheDestination) {
+  StageHarness sink("udp_obstacles", "{host: 255.255.255.255, port: 9, every: 1}");
+  sink.set_input("obstacles", random_obstacles(2, 1));
+  try {
+    sink.run();
+    FAIL() << "sending to the broadcast address without SO_BROADCAST succeeded";
+  } catch (const plexus::Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("255.255.255.255:9 failed: "), std::string::npos) << what;
+    EXPECT_TRUE(what.find(std::strerror(EACCES)) != std::string::npos ||
+                what.find(std::strerror(ENETUNREACH)) != std::string::npos)
+        << what;
+  }
+}
+
 TEST(UdpObstacles, BadHostIsAParamErrorOnHost) {
   for (const std::string host : {"no such host!", "", "-leading.dash", "a..b"}) {
     try {
