@@ -402,6 +402,26 @@ TEST_F(CliTest, AbSegmentersOnMosdKeepTheirScores) {
   }
 }
 
+// The same four segmenters on 20 frames of the synthetic walk, objects 0.8–3.5 m ahead: all
+// find the objects. depth_map and normal_region split them at 2–3 m (mean F1 0.52 and 0.61)
+// while their neighbour rule grew only linearly with range (plexus/depth_jump.hpp).
+TEST_F(CliTest, AbSegmentersOnTheSyntheticWalkFindTheObjectsFarAway) {
+  const fs::path out = dir_ / "abs";
+  auto r = plexus({"compare", (kSource / "pipelines" / "ab_segmenters_synthetic.yaml").string(),
+                   "--out", out.string(), "--frames", "20", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(out / "report.json"));
+  EXPECT_EQ(j["frames"], 20);
+  const std::map<std::string, double> floors = {
+      {"ransac", 0.98}, {"global_plane", 0.98}, {"depth_map", 0.98}, {"normal_region", 0.90}};
+  for (const auto& b : j["branches"]) {
+    const std::string name = b["branch"];
+    ASSERT_TRUE(floors.count(name)) << "no floor for branch " << name;
+    EXPECT_GE(b["mean_f1"].get<double>(), floors.at(name)) << name;
+  }
+  EXPECT_EQ(j["branches"].size(), floors.size());
+}
+
 // The .oni recording end to end: 12 frames, then the stream ends; every frame's cloud and
 // picture written, and the run says where the pictures went.
 TEST_F(CliTest, KinectOniPipelinePlaysTheRecordingOnceAndDrawsIt) {

@@ -22,7 +22,8 @@ class DepthMap final : public plexus::Stage {
              "dominant supporting plane(s) (RANSAC on a random subsample, then every point "
              "within plane_threshold), then joins 4-neighbouring pixels into connected "
              "components (one union-find pass) unless the 3D distance between them exceeds "
-             "depth_jump times their range from the sensor origin. Components of "
+             "depth_jump times their range r from the sensor origin, times max(1, r / 1 m) "
+             "(depth noise grows with r squared). Components of "
              "min_points..max_points points are the clusters. With max_angle > 0, pixels also "
              "split at concave creases (normals folding towards each other), which separates "
              "stacked and touching boxes; convex edges stay joined. NaN pixels never join. "
@@ -35,7 +36,7 @@ class DepthMap final : public plexus::Stage {
         .param(ParamSpec::real("depth_jump", d.depth_jump)
                    .range(1e-4, 1.0)
                    .doc("neighbouring pixels split when farther apart than this fraction of "
-                        "their range"))
+                        "their range r, times max(1, r / 1 m)"))
         .param(ParamSpec::real("plane_threshold", d.plane_threshold)
                    .unit("m")
                    .range(1e-4, 1.0)

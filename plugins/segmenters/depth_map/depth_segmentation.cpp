@@ -10,6 +10,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "plexus/depth_jump.hpp"
 #include "plexus/error.hpp"
 
 namespace plexus::segmenters {
@@ -99,9 +100,9 @@ bool ransac_plane(const PointCloud& cloud, const std::vector<int>& samples,
 // Per pixel still to label (NaN and plane pixels are skipped: only creases between objects
 // matter), the unit normal towards the sensor from the grid's differences over ±step pixels
 // (one-sided where the image ends, so that creases are cut up to the border); NaN where a
-// difference meets a NaN pixel or spans a depth jump (longer than 2 · step · depth_jump ·
-// range), so that no normal straddles an occluding edge and cuts a strip off the object
-// behind it.
+// difference meets a NaN pixel or spans a depth jump (longer than 2 · step times the
+// neighbour limit of plexus/depth_jump.hpp), so that no normal straddles an occluding edge and
+// cuts a strip off the object behind it.
 void compute_normals(const PointCloud& cloud, int step, const Eigen::Vector3f& origin,
                      float jump2, DepthSegmentationWorkspace& w) {
   const int width = static_cast<int>(cloud.width);
@@ -119,8 +120,9 @@ void compute_normals(const PointCloud& cloud, int step, const Eigen::Vector3f& o
           cloud[r * width + right].getVector3fMap() - cloud[r * width + left].getVector3fMap();
       const Eigen::Vector3f dy =
           cloud[down * width + c].getVector3fMap() - cloud[up * width + c].getVector3fMap();
-      const float span2 = static_cast<float>(4 * step * step) * jump2 *
-                          (cloud[i].getVector3fMap() - origin).squaredNorm();
+      const float span2 =
+          static_cast<float>(4 * step * step) *
+          plexus::depth_jump_limit2(jump2, (cloud[i].getVector3fMap() - origin).squaredNorm());
       if (!(dx.squaredNorm() <= span2) || !(dy.squaredNorm() <= span2)) continue;
       Eigen::Vector3f n = dx.cross(dy);
       const float norm = n.norm();
@@ -213,18 +215,18 @@ void segment_depth_map(const PointCloud& cloud, const DepthSegmentationOptions& 
   }
 
   // One pass over the grid: each labelled pixel joins its left and upper neighbours unless the
-  // surface jumps between them by more than depth_jump times the range.
+  // surface jumps between them by more than plexus/depth_jump.hpp allows.
   // With max_angle, the edge between i and its neighbour j is also cut where the normals
   // normal_step pixels beyond each of them fold concavely.
   const bool creases = o.max_angle > 0.0;
   const int h = o.normal_step;
   const int height = static_cast<int>(cloud.height);
   const float cos_max = static_cast<float>(std::cos(o.max_angle));
-  const float jump2 = static_cast<float>(o.depth_jump * o.depth_jump);
+  const float jump2 = plexus::squared(o.depth_jump);
   if (creases) compute_normals(cloud, h, origin, jump2, w);
   for (int i : w.candidates) {
     const Eigen::Vector3f p = cloud[i].getVector3fMap();
-    const float limit2 = jump2 * (p - origin).squaredNorm();
+    const float limit2 = plexus::depth_jump_limit2(jump2, (p - origin).squaredNorm());
     const int column = i % width;
     const int row = i / width;
     if (column > 0 && w.parent[i - 1] >= 0 &&

@@ -8,6 +8,8 @@
 #include <Eigen/Eigenvalues>
 #include <pcl/kdtree/kdtree_flann.h>
 
+#include "plexus/depth_jump.hpp"
+
 namespace plexus::segmenters {
 namespace {
 
@@ -40,15 +42,15 @@ void integrate(std::vector<T>& integral, int w, int h, T zero, Value value) {
   }
 }
 
-// Organized: a neighbour pair is linked when both are finite and closer than depth_jump × the
-// range (Kinect-like noise and pixel spacing grow with range). links[i]: bit 0 the right
+// Organized: a neighbour pair is linked when both are finite and closer than
+// plexus/depth_jump.hpp allows (pixel spacing and depth noise grow with range). links[i]: bit 0 the right
 // neighbour, bit 1 the one below.
 void organized_normals(const pcl::PointCloud<pcl::PointXYZ>& cloud, const Vec3& origin,
                        const NormalRegionOptions& o, NormalRegionWorkspace& ws,
                        std::vector<std::uint8_t>& links) {
   const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
   const std::size_t n = cloud.size();
-  const float jump2 = static_cast<float>(o.depth_jump * o.depth_jump);
+  const float jump2 = plexus::squared(o.depth_jump);
   links.assign(n, 0);
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
@@ -56,7 +58,7 @@ void organized_normals(const pcl::PointCloud<pcl::PointXYZ>& cloud, const Vec3& 
       const pcl::PointXYZ& p = cloud[i];
       if (!finite(p)) continue;
       const Vec3 pi = p.getVector3fMap();
-      const float limit = jump2 * (pi - origin).squaredNorm();
+      const float limit = plexus::depth_jump_limit2(jump2, (pi - origin).squaredNorm());
       if (u + 1 < w && finite(cloud[i + 1]) &&
           (cloud[i + 1].getVector3fMap() - pi).squaredNorm() < limit)
         links[i] |= 1;

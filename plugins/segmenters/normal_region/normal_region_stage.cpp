@@ -58,8 +58,9 @@ class NormalRegion final : public plexus::Stage {
                         "< -concavity (a concave crease)"))
         .param(ParamSpec::real("depth_jump", d.depth_jump)
                    .range(1e-4, 10.0)
-                   .doc("organized: image neighbours farther apart than this times the range "
-                        "are not neighbours (0.01: 1 cm at 1 m)"))
+                   .doc("organized: image neighbours farther apart than this times the range r, "
+                        "times max(1, r / 1 m), are not neighbours (0.01: 1 cm at 1 m, 9 cm at "
+                        "3 m)"))
         .param(ParamSpec::integer("window", d.window)
                    .unit("px")
                    .range(1, 50)
