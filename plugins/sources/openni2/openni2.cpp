@@ -102,7 +102,6 @@ struct OpenNI2Source::Device {
   openni::VideoStream* color = nullptr;  // null when there is no colour stream
   FieldOfView depth_fov;
   FieldOfView color_fov;   // the depth stream's when the colour stream reports none
-  bool recording = false;
   bool closed = false;
   int depth_frames_total = 0;  // recordings only
   int color_frames_total = 0;  // recordings only
@@ -113,8 +112,10 @@ struct OpenNI2Source::Device {
 
   ~Device() { close(); }
 
-  // Ends playback or capture. A recording closes through PlayedFile (device first, see
-  // played_file.hpp); a live sensor in OpenNI2's usual order.
+  bool recording() const { return file != nullptr; }
+
+  // Ends playback or capture. A recording closes through PlayedFile (streams stopped, a pause,
+  // then destroyed: see played_file.hpp); a live sensor in OpenNI2's usual order.
   void close() {
     if (closed) return;
     closed = true;
@@ -132,7 +133,7 @@ struct OpenNI2Source::Device {
   // first would block for ever.
   void read(openni::VideoStream& stream, openni::VideoFrameRef& frame) {
     const char* name = stream_name(stream.getSensorInfo().getSensorType());
-    if (!recording) {
+    if (!recording()) {
       openni::VideoStream* streams[] = {&stream};
       int ready = -1;
       if (openni::OpenNI::waitForAnyStream(streams, 1, &ready, kFrameTimeoutMs) !=
@@ -252,12 +253,10 @@ void OpenNI2Source::configure(const plexus::Params& params) {
   }
 
   auto dev = std::make_unique<Device>();
-  dev->recording = from_file;
   if (from_file) {
     dev->source = path;
     dev->file = std::make_unique<PlayedFile>(path);
-    if (!dev->file->device().hasSensor(openni::SENSOR_DEPTH) ||
-        (dev->depth = dev->file->add_stream(openni::SENSOR_DEPTH)) == nullptr)
+    if ((dev->depth = dev->file->add_stream(openni::SENSOR_DEPTH)) == nullptr)
       throw plexus::ParamError("file", "recording '" + path + "' has no depth stream");
     dev->depth_frames_total = dev->file->frame_count(*dev->depth);
     if (dev->depth_frames_total <= 0)
@@ -306,7 +305,7 @@ void OpenNI2Source::configure(const plexus::Params& params) {
 void OpenNI2Source::process(plexus::StageContext& ctx) {
   if (!device_) throw plexus::Error("openni2: process() after finish()");
   Device& dev = *device_;
-  if (dev.recording && dev.depth_frames_read >= dev.depth_frames_total) {
+  if (dev.recording() && dev.depth_frames_read >= dev.depth_frames_total) {
     // Closed here, on the tick after the last frame, rather than in finish(): the player thread
     // spins after a file's end, and closing takes PlayedFile's 50 ms pause, which would
     // otherwise land on the last frame.
@@ -335,7 +334,7 @@ void OpenNI2Source::process(plexus::StageContext& ctx) {
   frame.release();
   ctx.output("depth", std::move(depth));
 
-  if (dev.color != nullptr && (!dev.recording || dev.color_frames_read < dev.color_frames_total)) {
+  if (dev.color != nullptr && (!dev.recording() || dev.color_frames_read < dev.color_frames_total)) {
     openni::VideoFrameRef cframe;
     dev.read(*dev.color, cframe);
     ++dev.color_frames_read;

@@ -55,7 +55,7 @@ void ensure_openni_initialized() {
                         openni::OpenNI::getExtendedError());
 }
 
-PlayedFile::PlayedFile(const std::string& path) : path_(path) {
+PlayedFile::PlayedFile(const std::string& path) {
   std::error_code ec;
   key_ = std::filesystem::weakly_canonical(path, ec).string();
   if (ec) key_ = path;

@@ -2,9 +2,9 @@
 // survives. Internal to the openni2 plugin and its test; it includes OpenNI.h.
 //
 //   openni2_source::PlayedFile file("/data/test.oni");      // repeat off, speed -1
-//   openni::VideoStream& depth = file.add_stream(openni::SENSOR_DEPTH);
-//   depth.start();
-//   ... depth.readFrame(&frame) exactly getNumberOfFrames(depth) times ...
+//   openni::VideoStream* depth = file.add_stream(openni::SENSOR_DEPTH);  // null: none in it
+//   depth->start();
+//   ... depth->readFrame(&frame) exactly file.frame_count(*depth) times ...
 //   file.close();                                            // or let it go out of scope
 //
 // Why this exists: libOniFile's player thread (PlayerDevice::MainLoop) walks the device's
@@ -46,9 +46,6 @@ class PlayedFile {
   PlayedFile(const PlayedFile&) = delete;
   PlayedFile& operator=(const PlayedFile&) = delete;
 
-  openni::Device& device() { return device_; }
-  const std::string& path() const { return path_; }
-
   // Creates a stream of `type`, owned by this object; nullptr when the file has no such
   // stream.
   openni::VideoStream* add_stream(openni::SensorType type);
@@ -61,7 +58,6 @@ class PlayedFile {
   void close();
 
  private:
-  std::string path_;
   std::string key_;  // the canonical path, as registered among the files being played
   openni::Device device_;
   std::vector<std::unique_ptr<openni::VideoStream>> streams_;
