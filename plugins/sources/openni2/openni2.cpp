@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <regex>
 #include <string>
 
@@ -59,6 +60,30 @@ plexus::PinholeIntrinsics intrinsics_from_fov(const FieldOfView& fov, int width,
   return k;
 }
 
+// fx, fy, cx, cy when all four are given, nothing when none is; ParamError on the first
+// missing one otherwise.
+std::optional<plexus::PinholeIntrinsics> calibrated_intrinsics(const plexus::Params& params) {
+  const char* names[] = {"fx", "fy", "cx", "cy"};
+  int given = 0;
+  for (const char* name : names) given += params.has(name);
+  if (given == 0) return std::nullopt;
+  for (const char* name : names)
+    if (!params.has(name))
+      throw plexus::ParamError(name, std::string("give all four intrinsics fx, fy, cx, cy or "
+                                                 "none; `") + name + "` is missing");
+  return plexus::PinholeIntrinsics{params.real("fx"), params.real("fy"), params.real("cx"),
+                                   params.real("cy")};
+}
+
+// Whether a stream already runs in `wanted`: then no setVideoMode, which some drivers (OpenNI2's
+// DummyDevice) do not implement.
+bool same_mode(const openni::VideoMode& current, const openni::VideoMode& wanted) {
+  return current.getResolutionX() == wanted.getResolutionX() &&
+         current.getResolutionY() == wanted.getResolutionY() &&
+         current.getFps() == wanted.getFps() &&
+         current.getPixelFormat() == wanted.getPixelFormat();
+}
+
 std::string describe_mode(const openni::VideoMode& m) {
   return std::to_string(m.getResolutionX()) + "x" + std::to_string(m.getResolutionY()) + "@" +
          std::to_string(m.getFps());
@@ -100,8 +125,9 @@ struct OpenNI2Source::Device {
   openni::VideoStream live_color;
   openni::VideoStream* depth = nullptr;  // the stream in use, in `file` or `live_depth`
   openni::VideoStream* color = nullptr;  // null when there is no colour stream
+  std::optional<plexus::PinholeIntrinsics> calibrated;  // fx fy cx cy given, for depth
   FieldOfView depth_fov;
-  FieldOfView color_fov;   // the depth stream's when the colour stream reports none
+  FieldOfView color_fov;
   bool closed = false;
   int depth_frames_total = 0;  // recordings only
   int color_frames_total = 0;  // recordings only
@@ -114,8 +140,24 @@ struct OpenNI2Source::Device {
 
   bool recording() const { return file != nullptr; }
 
-  // Ends playback or capture. A recording closes through PlayedFile (streams stopped, a pause,
-  // then destroyed: see played_file.hpp); a live sensor in OpenNI2's usual order.
+  // The depth camera's intrinsics for a width × height image: the calibrated ones when given,
+  // else from the stream's field of view.
+  plexus::PinholeIntrinsics depth_intrinsics(int width, int height) const {
+    return calibrated ? *calibrated : intrinsics_from_fov(depth_fov, width, height);
+  }
+  // The colour camera's: from its field of view, else (recordings, the kinect_oni fixture
+  // among them, may store none) the depth camera's scaled to the colour image, since Kinect's
+  // two cameras see about the same field.
+  plexus::PinholeIntrinsics color_intrinsics(int width, int height, int depth_width,
+                                             int depth_height) const {
+    if (color_fov.valid()) return intrinsics_from_fov(color_fov, width, height);
+    plexus::PinholeIntrinsics k = depth_intrinsics(depth_width, depth_height);
+    const double sx = double(width) / depth_width, sy = double(height) / depth_height;
+    return {k.fx * sx, k.fy * sy, (k.cx + 0.5) * sx - 0.5, (k.cy + 0.5) * sy - 0.5};
+  }
+
+  // Ends playback or capture in one order: streams stopped, a pause, streams destroyed, device
+  // closed (a recording through PlayedFile: see played_file.hpp for why).
   void close() {
     if (closed) return;
     closed = true;
@@ -123,8 +165,13 @@ struct OpenNI2Source::Device {
       file->close();
       return;
     }
+    // Drivers stop their frame threads without joining them (OpenNI2's own DummyDevice
+    // deletes a stream its thread may still be about to use): the same pause as a file's.
     for (openni::VideoStream* s : {&live_depth, &live_color})
-      if (s->isValid()) { s->stop(); s->destroy(); }
+      if (s->isValid()) s->stop();
+    if (live_depth.isValid()) wait_for_driver_threads();
+    for (openni::VideoStream* s : {&live_depth, &live_color})
+      if (s->isValid()) s->destroy();
     if (live.isValid()) live.close();
   }
 
@@ -143,7 +190,7 @@ struct OpenNI2Source::Device {
     }
     if (stream.readFrame(&frame) != openni::STATUS_OK || !frame.isValid())
       throw plexus::Error(std::string("openni2: reading the ") + name + " stream of '" + source +
-                          "' failed: " + openni::OpenNI::getExtendedError());
+                          "' failed: " + openni_error());
   }
 };
 
@@ -172,6 +219,12 @@ plexus::StageContract OpenNI2Source::contract() {
                  .doc("WxH@fps of a device's depth stream; a recording plays what it holds"))
       .param(ParamSpec::boolean("color", true)
                  .doc("open the colour stream when the device or recording has one"))
+      .param(ParamSpec::real("fx").unit("px").at_least(1e-6).doc(
+          "calibrated depth intrinsics (all four or none): they replace the ones derived from "
+          "the stream's field of view, and are needed when it reports none"))
+      .param(ParamSpec::real("fy").unit("px").at_least(1e-6).doc("with fx: focal length"))
+      .param(ParamSpec::real("cx").unit("px").doc("with fx: principal point"))
+      .param(ParamSpec::real("cy").unit("px").doc("with fx: principal point"))
       .build();
 }
 
@@ -184,12 +237,12 @@ void open_live_depth(openni::Device& device, openni::VideoStream& depth,
                      const std::string& mode_text) {
   if (device.open(source.c_str()) != openni::STATUS_OK)
     throw plexus::ParamError("uri", "openni2: cannot open '" + source + "': " +
-                                        openni::OpenNI::getExtendedError());
+                                        openni_error());
   if (!device.hasSensor(openni::SENSOR_DEPTH))
     throw plexus::ParamError("uri", "openni2: '" + source + "' has no depth stream");
   if (depth.create(device, openni::SENSOR_DEPTH) != openni::STATUS_OK)
     throw plexus::Error("openni2: cannot create the depth stream of '" + source +
-                        "': " + openni::OpenNI::getExtendedError());
+                        "': " + openni_error());
   const openni::Array<openni::VideoMode>& modes = depth.getSensorInfo().getSupportedVideoModes();
   const openni::VideoMode* chosen = nullptr;
   std::string available;
@@ -205,9 +258,10 @@ void open_live_depth(openni::Device& device, openni::VideoStream& depth,
     throw plexus::ParamError("depth_mode", "device '" + source + "' has no depth mode " +
                                                mode_text + " in millimetres; it has: " +
                                                available);
-  if (depth.setVideoMode(*chosen) != openni::STATUS_OK)
+  if (!same_mode(depth.getVideoMode(), *chosen) &&
+      depth.setVideoMode(*chosen) != openni::STATUS_OK)
     throw plexus::Error("openni2: cannot set depth mode " + describe_mode(*chosen) + " on '" +
-                        source + "': " + openni::OpenNI::getExtendedError());
+                        source + "': " + openni_error());
 }
 
 // Creates the live sensor's colour stream in `color` when it has one: the RGB888 mode at the
@@ -227,7 +281,9 @@ bool open_live_color(openni::Device& device, openni::VideoStream& color,
                               m.getResolutionY() == mode.height && m.getFps() == mode.fps))
       chosen = &m;
   }
-  if (chosen == nullptr || color.setVideoMode(*chosen) != openni::STATUS_OK) {
+  if (chosen == nullptr ||
+      (!same_mode(color.getVideoMode(), *chosen) &&
+       color.setVideoMode(*chosen) != openni::STATUS_OK)) {
     color.destroy();
     return false;
   }
@@ -243,6 +299,7 @@ void OpenNI2Source::configure(const plexus::Params& params) {
   if (from_file && !uri.empty())
     throw plexus::ParamError("file", "give either `uri` or `file`, not both");
   const DepthMode mode = parse_depth_mode(params.string("depth_mode"));
+  const std::optional<plexus::PinholeIntrinsics> calibrated = calibrated_intrinsics(params);
 
   std::string path;
   if (from_file) {
@@ -281,24 +338,20 @@ void OpenNI2Source::configure(const plexus::Params& params) {
       dev->color = &dev->live_color;
   }
 
+  dev->calibrated = calibrated;
   dev->depth_fov = field_of_view(*dev->depth);
-  if (!dev->depth_fov.valid())
-    throw plexus::Error("openni2: the depth stream of '" + dev->source +
-                        "' reports no field of view, so it has no intrinsics");
-  // Recordings (the kinect_oni fixture among them) may store 0 for the colour stream's field
-  // of view; the depth stream's is the best estimate then (Kinect's two cameras see about the
-  // same field).
-  if (dev->color != nullptr) {
-    dev->color_fov = field_of_view(*dev->color);
-    if (!dev->color_fov.valid()) dev->color_fov = dev->depth_fov;
-  }
+  if (!dev->calibrated && !dev->depth_fov.valid())
+    throw plexus::ParamError("fx", "the depth stream of '" + dev->source +
+                                       "' reports no field of view: give its intrinsics fx, "
+                                       "fy, cx, cy");
+  if (dev->color != nullptr) dev->color_fov = field_of_view(*dev->color);
 
   if (dev->depth->start() != openni::STATUS_OK)
     throw plexus::Error("openni2: cannot start the depth stream of '" + dev->source +
-                        "': " + openni::OpenNI::getExtendedError());
+                        "': " + openni_error());
   if (dev->color != nullptr && dev->color->start() != openni::STATUS_OK)
     throw plexus::Error("openni2: cannot start the colour stream of '" + dev->source +
-                        "': " + openni::OpenNI::getExtendedError());
+                        "': " + openni_error());
   device_ = std::move(dev);
 }
 
@@ -329,7 +382,8 @@ void OpenNI2Source::process(plexus::StageContext& ctx) {
                         static_cast<std::size_t>(frame.getStrideInBytes()))
                     .clone();
   depth.depth_scale = units;
-  depth.intrinsics = intrinsics_from_fov(dev.depth_fov, frame.getWidth(), frame.getHeight());
+  depth.intrinsics = dev.depth_intrinsics(frame.getWidth(), frame.getHeight());
+  const int depth_width = frame.getWidth(), depth_height = frame.getHeight();
   depth.stamp = static_cast<double>(frame.getTimestamp()) * 1e-6;
   frame.release();
   ctx.output("depth", std::move(depth));
@@ -347,7 +401,8 @@ void OpenNI2Source::process(plexus::StageContext& ctx) {
                       const_cast<void*>(cframe.getData()),
                       static_cast<std::size_t>(cframe.getStrideInBytes()));
     cv::cvtColor(rgb, color.image, cv::COLOR_RGB2BGR);
-    color.intrinsics = intrinsics_from_fov(dev.color_fov, cframe.getWidth(), cframe.getHeight());
+    color.intrinsics =
+        dev.color_intrinsics(cframe.getWidth(), cframe.getHeight(), depth_width, depth_height);
     color.stamp = static_cast<double>(cframe.getTimestamp()) * 1e-6;
     cframe.release();
     ctx.output("color", std::move(color));

@@ -220,6 +220,83 @@ TEST_F(OpenNI2Test, PlayedFileIsNotAnAttachedDevice) {
     EXPECT_NE(std::filesystem::path(uri).filename(), "test.oni");
 }
 
+// OpenNI2's own DummyDevice driver (in Debian's libopenni2-0 beside libOniFile) is a live
+// sensor without hardware: uri "Dummy", 320x240@30 depth in millimetres (its first row at
+// 2000 mm) and RGB888 colour, frames every 33 ms from driver threads, no field of view.
+constexpr const char* kDummy = "{uri: Dummy, depth_mode: 320x240@30";
+
+TEST_F(OpenNI2Test, LiveDeviceDeliversItsFramesWithTheGivenIntrinsics) {
+  StageHarness camera("openni2",
+                      std::string(kDummy) + ", fx: 300, fy: 310, cx: 159.5, cy: 119.5}");
+  double last_stamp = -1.0;
+  for (int i = 0; i < 3; ++i) {
+    SCOPED_TRACE("frame " + std::to_string(i));
+    camera.run();
+    ASSERT_FALSE(camera.ended());
+    const auto depth = camera.output<plexus::DepthImage>("depth");
+    EXPECT_EQ(depth->depth.type(), CV_16UC1);
+    EXPECT_EQ(depth->depth.cols, 320);
+    EXPECT_EQ(depth->depth.rows, 240);
+    EXPECT_EQ(depth->depth_scale, 1000.0);
+    EXPECT_EQ(depth->depth.at<std::uint16_t>(0, 100), 2000);
+    EXPECT_EQ(depth->intrinsics.fx, 300.0);
+    EXPECT_EQ(depth->intrinsics.fy, 310.0);
+    EXPECT_EQ(depth->intrinsics.cx, 159.5);
+    EXPECT_GT(depth->stamp, last_stamp);
+    last_stamp = depth->stamp;
+    ASSERT_TRUE(camera.has_output("color"));
+    const auto color = camera.output<plexus::ColorImage>("color");
+    EXPECT_EQ(color->image.cols, 320);
+    // No colour field of view: the depth camera's intrinsics, at the same size.
+    EXPECT_EQ(color->intrinsics.fx, 300.0);
+    EXPECT_EQ(color->intrinsics.cy, 119.5);
+  }
+  camera.finish();
+}
+
+TEST_F(OpenNI2Test, LiveDeviceWithoutFieldOfViewNeedsTheIntrinsics) {
+  try {
+    StageHarness camera("openni2", std::string(kDummy) + "}");
+    FAIL() << "configure succeeded without intrinsics";
+  } catch (const plexus::ParamError& e) {
+    EXPECT_EQ(e.param(), "fx");
+    EXPECT_NE(std::string(e.what()).find("reports no field of view"), std::string::npos)
+        << e.what();
+  }
+  try {
+    StageHarness camera("openni2", std::string(kDummy) + ", fx: 300, fy: 300, cx: 159.5}");
+    FAIL() << "configure succeeded with three of four intrinsics";
+  } catch (const plexus::ParamError& e) {
+    EXPECT_EQ(e.param(), "cy");
+  }
+}
+
+TEST_F(OpenNI2Test, LiveDepthModeTheDeviceLacksNamesTheModesItHas) {
+  try {
+    StageHarness camera("openni2", "{uri: Dummy, depth_mode: 640x480@30, fx: 1, fy: 1, cx: 0, "
+                                   "cy: 0}");
+    FAIL() << "configure accepted a mode the device does not list";
+  } catch (const plexus::ParamError& e) {
+    EXPECT_EQ(e.param(), "depth_mode");
+    EXPECT_NE(std::string(e.what()).find("it has: 320x240@30"), std::string::npos) << e.what();
+  }
+}
+
+// Driver threads deliver frames on their own; opening, reading and closing again and again
+// must end cleanly every time (the stop, pause, destroy order of played_file.hpp).
+TEST_F(OpenNI2Test, LiveDeviceOpensAndClosesRepeatedly) {
+  for (int pass = 0; pass < 5; ++pass) {
+    SCOPED_TRACE("pass " + std::to_string(pass));
+    StageHarness camera("openni2",
+                        std::string(kDummy) + ", color: false, fx: 300, fy: 300, cx: 159.5, "
+                                              "cy: 119.5}");
+    camera.run();
+    EXPECT_TRUE(camera.has_output("depth"));
+    EXPECT_FALSE(camera.has_output("color"));
+    camera.finish();
+  }
+}
+
 TEST_F(OpenNI2Test, MissingFileIsParamError) {
   EXPECT_THROW(StageHarness("openni2", "{file: /nonexistent/recording.oni}"),
                plexus::ParamError);

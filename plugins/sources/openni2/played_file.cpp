@@ -18,8 +18,8 @@ namespace openni2_source {
 
 namespace {
 
-// How long close() waits between stopping the streams and destroying them.
-constexpr int kPlayerSettleMs = 50;
+// How long wait_for_driver_threads() waits.
+constexpr int kDriverSettleMs = 50;
 
 // The files being played in this process, by canonical path.
 std::mutex& played_files_mutex() {
@@ -31,14 +31,14 @@ std::set<std::string>& played_files() {
   return *files;
 }
 
-// OpenNI2's extended error without the tabs and newlines it wraps around it.
-std::string trimmed(const std::string& text) {
+}  // namespace
+
+std::string openni_error() {
+  const std::string text = openni::OpenNI::getExtendedError();
   const auto first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) return {};
   return text.substr(first, text.find_last_not_of(" \t\r\n") - first + 1);
 }
-
-}  // namespace
 
 void ensure_openni_initialized() {
   static const openni::Status status = [] {
@@ -52,7 +52,11 @@ void ensure_openni_initialized() {
   }();
   if (status != openni::STATUS_OK)
     throw plexus::Error(std::string("openni2: OpenNI::initialize failed: ") +
-                        openni::OpenNI::getExtendedError());
+                        openni_error());
+}
+
+void wait_for_driver_threads() {
+  std::this_thread::sleep_for(std::chrono::milliseconds(kDriverSettleMs));
 }
 
 PlayedFile::PlayedFile(const std::string& path) {
@@ -69,7 +73,7 @@ PlayedFile::PlayedFile(const std::string& path) {
   }
   ensure_openni_initialized();
   if (device_.open(path.c_str()) != openni::STATUS_OK) {
-    const std::string why = trimmed(openni::OpenNI::getExtendedError());
+    const std::string why = openni_error();
     std::lock_guard<std::mutex> lock(played_files_mutex());
     played_files().erase(key_);
     throw plexus::ParamError(
@@ -112,9 +116,8 @@ void PlayedFile::close() {
   if (!open_) return;
   open_ = false;
   for (auto& stream : streams_) stream->stop();
-  // Long enough for the player to finish the frame or end-of-file read it is in and reach its
-  // 10 ms sleep (played_file.hpp).
-  std::this_thread::sleep_for(std::chrono::milliseconds(kPlayerSettleMs));
+  // The player finishes the frame or end-of-file read it is in and reaches its 10 ms sleep.
+  wait_for_driver_threads();
   for (auto& stream : streams_) stream->destroy();
   streams_.clear();
   device_.close();

@@ -35,6 +35,13 @@ namespace openni2_source {
 // when OpenNI2 cannot initialise (no drivers found).
 void ensure_openni_initialized();
 
+// OpenNI2's last extended error, without the tabs and newlines it wraps around it.
+std::string openni_error();
+
+// The pause between stopping a device's streams and destroying them: long enough for its
+// driver threads to finish the frame they are in and reach their sleep (50 ms; see above).
+void wait_for_driver_threads();
+
 class PlayedFile {
  public:
   // Opens `path` through OpenNI2 for one pass: repeat off, speed -1 (one frame per readFrame,
