@@ -310,7 +310,8 @@ TEST_F(OpenNI2Test, TruncatedOrForeignFileIsParamError) {
   const std::string whole = slurp(dir / "test.oni");
   std::ofstream(scratch / "cut.oni", std::ios::binary) << whole.substr(0, whole.size() / 2);
   std::ofstream(scratch / "text.oni") << "not a recording\n";
-  for (const char* name : {"cut.oni", "text.oni"}) {
+  // Each twice: a file that failed to open must not stay listed as being played.
+  for (const char* name : {"cut.oni", "text.oni", "cut.oni"}) {
     SCOPED_TRACE(name);
     try {
       StageHarness camera("openni2", file_params(scratch / name));

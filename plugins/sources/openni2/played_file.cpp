@@ -71,11 +71,19 @@ PlayedFile::PlayedFile(const std::string& path) {
                       "' is already being played by another openni2 stage in this process; "
                       "OpenNI2 shares one playback per file, so the two would split its frames");
   }
+  // Until the file is open, any throw takes it off the list again.
+  struct Unlist {
+    const std::string& key;
+    bool armed = true;
+    ~Unlist() {
+      if (!armed) return;
+      std::lock_guard<std::mutex> lock(played_files_mutex());
+      played_files().erase(key);
+    }
+  } unlist{key_};
   ensure_openni_initialized();
   if (device_.open(path.c_str()) != openni::STATUS_OK) {
     const std::string why = openni_error();
-    std::lock_guard<std::mutex> lock(played_files_mutex());
-    played_files().erase(key_);
     throw plexus::ParamError(
         "file", "openni2: OpenNI2 cannot open '" + path + "'" +
                     (why.empty() ? std::string() : " (" + why + ")") +
@@ -84,7 +92,8 @@ PlayedFile::PlayedFile(const std::string& path) {
                     "OpenNI2/Drivers beside libOpenNI2.so or at [Drivers] Repository in "
                     "OpenNI.ini");
   }
-  open_ = true;
+  open_ = true;  // from here close() takes it off the list
+  unlist.armed = false;
   openni::PlaybackControl* playback = device_.getPlaybackControl();
   if (playback == nullptr) {
     close();
