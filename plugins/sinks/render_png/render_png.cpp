@@ -139,10 +139,30 @@ std::vector<cv::Point> capsule_outline(const Eigen::Vector2d& a, double ra,
   return outline;
 }
 
+// The closed `outline` in dashes of kDash pixels with gaps as long, measured along it, so that
+// the dashes look the same whatever the spacing of the outline's points (arcs, hulls).
 void dashed_polyline(cv::Mat& image, const std::vector<cv::Point>& outline,
                      const cv::Scalar& colour) {
-  for (std::size_t i = 0; i < outline.size(); i += 2)
-    cv::line(image, outline[i], outline[(i + 1) % outline.size()], colour, 2, cv::LINE_AA);
+  constexpr double kDash = 6.0;
+  double along = 0.0;  // arc length drawn so far, over the whole outline
+  for (std::size_t i = 0; i < outline.size(); ++i) {
+    const Eigen::Vector2d a(outline[i].x, outline[i].y);
+    const cv::Point& next = outline[(i + 1) % outline.size()];
+    const Eigen::Vector2d b(next.x, next.y);
+    const double length = (b - a).norm();
+    double t = 0.0;
+    while (t < length) {
+      const double in_period = std::fmod(along + t, 2 * kDash);
+      // At least a micro-pixel, so that rounding near a dash's end cannot stall the walk.
+      const double step = std::max(
+          1e-6, std::min(length - t, (in_period < kDash ? kDash : 2 * kDash) - in_period));
+      if (in_period < kDash)
+        cv::line(image, to_pixel(a + (b - a) * (t / length)),
+                 to_pixel(a + (b - a) * ((t + step) / length)), colour, 2, cv::LINE_AA);
+      t += step;
+    }
+    along += length;
+  }
 }
 
 void draw_outline(cv::Mat& image, const std::vector<cv::Point>& outline, ObstacleState state,
