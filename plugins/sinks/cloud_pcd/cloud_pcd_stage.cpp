@@ -26,8 +26,7 @@ class CloudPcd final : public plexus::Stage {
   }
 
   void configure(const plexus::Params& p) override {
-    folder_ = p.path("path");
-    plexus::create_output_folder(folder_, "path");
+    folder_ = plexus::create_output_folder(p.path("path"), "path");
   }
 
   void process(plexus::StageContext& ctx) override {
@@ -35,7 +34,6 @@ class CloudPcd final : public plexus::Stage {
     writer_.write(folder_ / plexus::frame_file_name(ctx.frame(), "pcd"), cloud->points, nullptr,
                   "cloud_pcd");
     ctx.results().count("files");
-    ctx.results().set("path", folder_.string());
   }
 
   void finish(plexus::Results& results) override { results.set("path", folder_.string()); }

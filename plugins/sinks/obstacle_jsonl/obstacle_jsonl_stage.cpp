@@ -44,7 +44,6 @@ class ObstacleJsonl final : public plexus::Stage {
     file_->append(plexus::sinks::obstacles_json_line(ctx.frame(), *obstacles));
     ctx.results().count("lines");
     ctx.results().record("obstacles", static_cast<double>(obstacles->objects.size()));
-    ctx.results().set("path", file_->path().string());
   }
 
   void finish(plexus::Results& results) override {

@@ -56,11 +56,10 @@ class RenderPng final : public plexus::Stage {
   }
 
   void configure(const plexus::Params& p) override {
-    folder_ = p.path("path");
+    folder_ = plexus::create_output_folder(p.path("path"), "path");
     every_ = p.integer("every");
     options_.extent = p.real("extent");
     options_.intrinsics = {p.real("fx"), p.real("fy"), p.real("cx"), p.real("cy")};
-    plexus::create_output_folder(folder_, "path");
   }
 
   void process(plexus::StageContext& ctx) override {
@@ -80,7 +79,6 @@ class RenderPng final : public plexus::Stage {
     plexus::render_png::write_png(folder_ / plexus::frame_file_name(ctx.frame(), "png"),
                                   plexus::render_png::render(scene, options_));
     ctx.results().count("pictures");
-    ctx.results().set("path", folder_.string());
   }
 
   void finish(plexus::Results& results) override { results.set("path", folder_.string()); }

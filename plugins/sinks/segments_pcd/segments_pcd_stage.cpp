@@ -40,8 +40,7 @@ class SegmentsPcd final : public plexus::Stage {
   }
 
   void configure(const plexus::Params& p) override {
-    folder_ = p.path("path");
-    plexus::create_output_folder(folder_, "path");
+    folder_ = plexus::create_output_folder(p.path("path"), "path");
   }
 
   void process(plexus::StageContext& ctx) override {
@@ -52,7 +51,6 @@ class SegmentsPcd final : public plexus::Stage {
     writer_.write(folder_ / plexus::frame_file_name(ctx.frame(), "pcd"), cloud->points, &labels_,
                   "segments_pcd");
     ctx.results().count("files");
-    ctx.results().set("path", folder_.string());
   }
 
   void finish(plexus::Results& results) override { results.set("path", folder_.string()); }
