@@ -367,32 +367,25 @@ void DepthImages::configure(const plexus::Params& params) {
   if (params.has("cx")) intrinsics_.cx = params.real("cx");
   if (params.has("cy")) intrinsics_.cy = params.real("cy");
   if (params.has("depth_scale")) depth_scale_ = params.real("depth_scale");
-  loop_ = params.boolean("loop");
+  const bool loop = params.boolean("loop");
   // Checked here so a wrong file type is reported before the run, not at its first frame.
   try {
     read_depth_file(frames_.front().depth);
   } catch (const plexus::Error& e) {
     throw plexus::ParamError(tum ? "path" : "depth", e.what());
   }
-  const double span = frames_.back().stamp - frames_.front().stamp;
-  lap_stamp_shift_ = span + (frames_.size() > 1 ? span / static_cast<double>(frames_.size() - 1)
-                                                : 1.0 / kDefaultFrameRateHz);
-  next_frame_ = 0;
-  lap_ = 0;
+  playlist_.reset(frames_.size(), loop, frames_.front().stamp, frames_.back().stamp,
+                  1.0 / kDefaultFrameRateHz);
 }
 
 void DepthImages::process(plexus::StageContext& ctx) {
-  if (next_frame_ == frames_.size()) {
-    if (!loop_) {
-      ctx.end_of_stream();
-      return;
-    }
-    next_frame_ = 0;
-    ++lap_;
+  const std::optional<std::size_t> index = playlist_.next();
+  if (!index) {
+    ctx.end_of_stream();
+    return;
   }
-  // Advance first: with on_error: skip_frame, a broken file is skipped, not read forever.
-  const Frame& frame = frames_[next_frame_++];
-  const double stamp = frame.stamp + static_cast<double>(lap_) * lap_stamp_shift_;
+  const Frame& frame = frames_[*index];
+  const double stamp = playlist_.on_this_lap(frame.stamp);
 
   plexus::DepthImage depth;
   depth.depth = read_depth_file(frame.depth);

@@ -17,6 +17,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core/mat.hpp>
 
+#include <plexus/playlist.hpp>
 #include <plexus/stage.hpp>
 #include <plexus/types/images.hpp>
 
@@ -79,11 +80,8 @@ class DepthImages final : public plexus::Stage {
   std::vector<Frame> frames_;
   plexus::PinholeIntrinsics intrinsics_;
   double depth_scale_ = 1000.0;
-  bool loop_ = false;
   bool tum_ = false;
-  double lap_stamp_shift_ = 0.0;
-  std::size_t next_frame_ = 0;
-  std::size_t lap_ = 0;
+  plexus::Playlist playlist_;
   std::size_t skipped_ = 0;
 };
 

@@ -87,7 +87,7 @@ plexus::StageContract PcdSequence::contract() {
 
 void PcdSequence::configure(const plexus::Params& params) {
   files_ = list_pcd_files(params.path("path"));
-  loop_ = params.boolean("loop");
+  const bool loop = params.boolean("loop");
   rate_hz_ = params.real("rate_hz");
   poses_.clear();
   if (params.string("format") == "lepp3") {
@@ -109,15 +109,11 @@ void PcdSequence::configure(const plexus::Params& params) {
                        " PCD files (one pose per file, in file order)");
     poses_.resize(files_.size());
   }
-  lap_stamp_shift_ = 0.0;
-  if (!poses_.empty() && poses_.front().stamp) {
-    const double first = *poses_.front().stamp, last = *poses_.back().stamp;
-    const double step = files_.size() > 1 ? (last - first) / static_cast<double>(files_.size() - 1)
-                                          : 1.0 / (rate_hz_ > 0 ? rate_hz_ : kDefaultStampRateHz);
-    lap_stamp_shift_ = last - first + step;
-  }
-  next_file_ = 0;
-  lap_ = 0;
+  // Without recorded stamps, stamps count frames (stamp_of_frame) and never repeat anyway.
+  const bool stamped = !poses_.empty() && poses_.front().stamp;
+  playlist_.reset(files_.size(), loop, stamped ? *poses_.front().stamp : 0.0,
+                  stamped ? *poses_.back().stamp : 0.0,
+                  1.0 / (rate_hz_ > 0 ? rate_hz_ : kDefaultStampRateHz));
   frames_emitted_ = 0;
 }
 
@@ -151,7 +147,7 @@ std::vector<StampedPose> lepp3_poses(const std::vector<fs::path>& files) {
 
 double PcdSequence::stamp_of_frame(std::size_t file_index) const {
   if (!poses_.empty() && poses_[file_index].stamp)
-    return *poses_[file_index].stamp + static_cast<double>(lap_) * lap_stamp_shift_;
+    return playlist_.on_this_lap(*poses_[file_index].stamp);
   return static_cast<double>(frames_emitted_) / (rate_hz_ > 0 ? rate_hz_ : kDefaultStampRateHz);
 }
 
@@ -168,18 +164,13 @@ void PcdSequence::wait_for_rate() {
 }
 
 void PcdSequence::process(plexus::StageContext& ctx) {
-  if (next_file_ == files_.size()) {
-    if (!loop_) {
-      ctx.end_of_stream();
-      return;
-    }
-    next_file_ = 0;
-    ++lap_;
+  const std::optional<std::size_t> next = playlist_.next();
+  if (!next) {
+    ctx.end_of_stream();
+    return;
   }
   wait_for_rate();
-
-  // Advance first: with on_error: skip_frame, a broken file is skipped, not read forever.
-  const std::size_t index = next_file_++;
+  const std::size_t index = *next;
   const double stamp = stamp_of_frame(index);
   ++frames_emitted_;
 

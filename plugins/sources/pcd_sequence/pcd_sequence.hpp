@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <vector>
 
+#include <plexus/playlist.hpp>
 #include <plexus/stage.hpp>
 
 #include "pcd_reader.hpp"
@@ -49,12 +50,9 @@ class PcdSequence final : public plexus::Stage {
 
   std::vector<std::filesystem::path> files_;
   std::vector<StampedPose> poses_;   // empty without `poses`; else at least one per file
-  bool loop_ = false;
   double rate_hz_ = 0.0;
-  double lap_stamp_shift_ = 0.0;     // added per lap to file stamps, so time never runs back
 
-  std::size_t next_file_ = 0;
-  std::int64_t lap_ = 0;
+  plexus::Playlist playlist_;
   std::int64_t frames_emitted_ = 0;
   std::chrono::steady_clock::time_point next_due_;
   PcdReader reader_;
