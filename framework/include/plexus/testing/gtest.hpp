@@ -42,16 +42,15 @@
 
 namespace plexus::testing {
 
-// A fresh, empty folder under the system's temporary folder, named after the running test, the
-// process and `tag` (for a second folder in one test), removed with its contents when the
-// object goes. Tests running in parallel never share one.
+// A fresh, empty folder under the system's temporary folder, named after the running test and
+// the process, removed with its contents when the object goes. Tests running in parallel never
+// share one; a test wanting two folders makes subfolders of one.
 class ScratchDir {
  public:
-  explicit ScratchDir(const std::string& tag = "") {
+  ScratchDir() {
     const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
     std::string name = "plexus_";
     name += test != nullptr ? std::string(test->test_suite_name()) + "." + test->name() : "test";
-    if (!tag.empty()) name += "." + tag;
     name += "_" + std::to_string(::getpid());
     path_ = std::filesystem::temp_directory_path() / name;
     std::filesystem::remove_all(path_);
