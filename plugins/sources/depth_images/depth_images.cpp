@@ -5,7 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <cstdint>
 #include <memory>
 #include <sstream>
 #include <system_error>
@@ -14,6 +14,7 @@
 
 #include <plexus/error.hpp>
 #include <plexus/plugin.hpp>
+#include <plexus/text_file.hpp>
 #include <plexus/types/cloud.hpp>  // kWorldFrame
 #include <plexus/types/pose.hpp>
 
@@ -30,6 +31,16 @@ constexpr double kQuaternionNormTolerance = 1e-3;
 constexpr plexus::PinholeIntrinsics kTumIntrinsics{525.0, 525.0, 319.5, 239.5};
 constexpr double kTumDepthScale = 5000.0;
 constexpr double kFilesDepthScale = 1000.0;
+// Bounds past which a list or pose file is broken: 1000 km from the origin; 256 MiB (a TUM
+// list of a long sequence is a few MB).
+constexpr double kMaxTranslation = 1e6;
+constexpr std::size_t kMaxListFileBytes = std::size_t{256} << 20;
+
+// The lines of a text file a pipeline names, read with plexus::read_input_file: a FIFO or a
+// device (/dev/zero) is an error, not a hang.
+std::istringstream text_lines(const fs::path& file) {
+  return std::istringstream(plexus::read_input_file(file, kMaxListFileBytes));
+}
 
 // Splits a line into whitespace-separated tokens; empty for blank and '#' lines.
 std::vector<std::string> tokens_of(const std::string& line) {
@@ -61,6 +72,15 @@ Eigen::Isometry3d pose_from(const std::vector<double>& v, std::size_t first, con
     throw plexus::Error(file.string() + ":" + std::to_string(line_no) + ": quaternion norm " +
                         std::to_string(q.norm()) + " is not 1 (columns qx qy qz qw)");
   q.normalize();
+  // A finite translation no camera has (3e38 turned the clouds into NaN voxels downstream).
+  for (std::size_t i = first; i < first + 3; ++i) {
+    if (std::abs(v[i]) <= kMaxTranslation) continue;
+    std::ostringstream value;
+    value << v[i];
+    throw plexus::Error(file.string() + ":" + std::to_string(line_no) + ": translation " +
+                        value.str() +
+                        " (columns tx ty tz) is beyond 1000000 m from the origin: a broken pose");
+  }
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.linear() = q.toRotationMatrix();
   pose.translation() = Eigen::Vector3d(v[first], v[first + 1], v[first + 2]);
@@ -74,8 +94,7 @@ struct StampedFile {
 
 // A TUM `stamp file` list (rgb.txt, depth.txt); file names are relative to the folder.
 std::vector<StampedFile> read_file_list(const fs::path& list) {
-  std::ifstream in(list);
-  if (!in) throw plexus::Error("cannot open " + list.string());
+  std::istringstream in = text_lines(list);
   std::vector<StampedFile> out;
   std::size_t line_no = 0;
   for (std::string line; std::getline(in, line);) {
@@ -138,11 +157,63 @@ std::vector<fs::path> list_glob(const fs::path& pattern_path, const std::string&
   return files;
 }
 
+namespace {
+
+// 8192 x 8192: no depth or colour camera comes near it, and decoding a 16-bit image that size
+// already takes 128 MiB. A header claiming more is refused before OpenCV allocates for it.
+constexpr std::uint64_t kMaxImagePixels = std::uint64_t{1} << 26;
+constexpr std::size_t kMaxImageFileBytes = std::size_t{256} << 20;
+
+std::uint32_t big_endian_32(const unsigned char* p) {
+  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) | p[3];
+}
+
+// The width and height a PNG (IHDR) or binary/ASCII PGM or PPM header claims; nullopt for other
+// formats (OpenCV's own checks, and its exception, cover those).
+std::optional<std::pair<std::uint64_t, std::uint64_t>> claimed_size(const std::string& bytes) {
+  const auto* u = reinterpret_cast<const unsigned char*>(bytes.data());
+  if (bytes.size() >= 24 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0 &&
+      bytes.compare(12, 4, "IHDR") == 0)
+    return std::make_pair(std::uint64_t{big_endian_32(u + 16)}, std::uint64_t{big_endian_32(u + 20)});
+  if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '6') {
+    std::istringstream header(bytes.substr(2, 64));
+    std::uint64_t width = 0, height = 0;
+    if (header >> width >> height) return std::make_pair(width, height);
+  }
+  return std::nullopt;
+}
+
+// Reads an image file whole (a regular file of at most kMaxImageFileBytes: a FIFO or /dev/zero
+// is an error, not a hang) and decodes it from memory. Whatever OpenCV refuses comes back
+// naming the file (its assertion text alone named none).
+cv::Mat decode_image_file(const fs::path& file, int flags, const std::string& what) {
+  std::string bytes;
+  try {
+    bytes = plexus::read_input_file(file, kMaxImageFileBytes);
+  } catch (const plexus::Error& e) {
+    throw plexus::Error(what + ": " + e.what());
+  }
+  if (bytes.empty()) throw plexus::Error(what + " " + file.string() + " is empty");
+  if (const auto size = claimed_size(bytes);
+      size && size->second != 0 && size->first > kMaxImagePixels / size->second)
+    throw plexus::Error(what + " " + file.string() + ": its header claims " +
+                        std::to_string(size->first) + " x " + std::to_string(size->second) +
+                        " pixels, more than the " + std::to_string(kMaxImagePixels) +
+                        " a camera image may have");
+  try {
+    return cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, bytes.data()), flags);
+  } catch (const cv::Exception& e) {
+    throw plexus::Error(what + " " + file.string() + ": OpenCV cannot decode it (" + e.err + ")");
+  }
+}
+
+}  // namespace
+
 cv::Mat read_depth_file(const fs::path& file) {
-  cv::Mat depth = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+  cv::Mat depth = decode_image_file(file, cv::IMREAD_UNCHANGED, "depth image");
   if (depth.empty())
     throw plexus::Error("cannot read depth image " + file.string() +
-                        " (missing, or not a PNG, PGM or TIFF OpenCV can decode)");
+                        " (not a PNG, PGM or TIFF OpenCV can decode)");
   if (depth.channels() != 1)
     throw plexus::Error("depth image " + file.string() + " has " +
                         std::to_string(depth.channels()) +
@@ -158,14 +229,13 @@ cv::Mat read_depth_file(const fs::path& file) {
 }
 
 cv::Mat read_color_file(const fs::path& file) {
-  cv::Mat image = cv::imread(file.string(), cv::IMREAD_COLOR);
+  cv::Mat image = decode_image_file(file, cv::IMREAD_COLOR, "colour image");
   if (image.empty()) throw plexus::Error("cannot read colour image " + file.string());
   return image;
 }
 
 std::vector<StampedPose> read_poses(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw plexus::Error("cannot open pose file " + file.string());
+  std::istringstream in = text_lines(file);
   std::vector<StampedPose> poses;
   std::size_t line_no = 0, columns = 0;
   for (std::string line; std::getline(in, line);) {

@@ -29,10 +29,12 @@ namespace depth_images {
 std::vector<std::filesystem::path> list_glob(const std::filesystem::path& pattern,
                                              const std::string& param);
 
-// cv::imread(IMREAD_UNCHANGED); a 16-bit single-channel image (CV_16UC1), or a 32-bit float
-// one (metres). Unreadable files, 8-bit images and multi-channel images are plexus::Error.
+// The file decoded as cv::imread(IMREAD_UNCHANGED) would; a 16-bit single-channel image
+// (CV_16UC1), or a 32-bit float one (metres). Unreadable files, 8-bit images, multi-channel
+// images, a FIFO or device, a header claiming more than 8192 x 8192 pixels and whatever OpenCV
+// refuses are plexus::Error naming the file.
 cv::Mat read_depth_file(const std::filesystem::path& file);
-// cv::imread(IMREAD_COLOR): BGR CV_8UC3; unreadable is plexus::Error.
+// The same decoded as cv::imread(IMREAD_COLOR): BGR CV_8UC3; unreadable is plexus::Error.
 cv::Mat read_color_file(const std::filesystem::path& file);
 
 struct StampedPose {
@@ -42,8 +44,8 @@ struct StampedPose {
 
 // One pose per line, `stamp tx ty tz qx qy qz qw` (TUM, scalar last) or the same without the
 // stamp; '#' lines and blank lines skipped. A quaternion norm off 1 by more than 1e-3, a
-// token that is not a finite number, or a column count other than 7 or 8 is plexus::Error
-// naming file and line.
+// translation beyond 1e6 m, a token that is not a finite number, or a column count other than
+// 7 or 8 is plexus::Error naming file and line; a FIFO or device is refused unread.
 std::vector<StampedPose> read_poses(const std::filesystem::path& file);
 
 struct TumFrame {

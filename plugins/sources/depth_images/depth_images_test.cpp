@@ -3,6 +3,8 @@
 // the errors for bad input.
 #include "depth_images.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -10,7 +12,6 @@
 #include <iostream>
 #include <string>
 #include <vector>
-
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -304,6 +305,126 @@ TEST(DepthImages, ReadsBothPoseFileForms) {
   ASSERT_EQ(seven.size(), 1u);
   EXPECT_FALSE(seven[0].stamp);
   EXPECT_THROW(depth_images::read_poses(tmp.path() / "bad.txt"), plexus::Error);
+}
+
+// The CRC-32 of PNG chunks (ISO 3309, as zlib's crc32).
+std::uint32_t png_crc(const std::string& bytes) {
+  std::uint32_t c = 0xffffffffu;
+  for (unsigned char b : bytes) {
+    c ^= b;
+    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xedb88320u & (0u - (c & 1u)));
+  }
+  return c ^ 0xffffffffu;
+}
+
+std::string big_endian(std::uint32_t v) {
+  return {static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8),
+          static_cast<char>(v)};
+}
+
+// A 16-bit grey PNG whose IHDR claims width x height, with one tiny IDAT: a header OpenCV
+// reads, then refuses by size before it decodes anything.
+void write_png_claiming(const fs::path& file, std::uint32_t width, std::uint32_t height) {
+  auto chunk = [](const std::string& type, const std::string& data) {
+    return big_endian(static_cast<std::uint32_t>(data.size())) + type + data +
+           big_endian(png_crc(type + data));
+  };
+  const std::string ihdr = big_endian(width) + big_endian(height) + std::string("\x10\0\0\0\0", 5);
+  const std::string idat("\x78\x9c\x03\x00\x00\x00\x00\x01", 8);
+  std::ofstream(file, std::ios::binary) << std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) +
+                                               chunk("IDAT", idat) + chunk("IEND", "");
+}
+
+std::string little_endian(std::uint32_t v, int bytes) {
+  std::string out;
+  for (int i = 0; i < bytes; ++i) out += static_cast<char>(v >> (8 * i));
+  return out;
+}
+
+// A one-strip 16-bit grey TIFF whose first directory claims width x height (no pixel data).
+void write_tiff_claiming(const fs::path& file, std::uint32_t width, std::uint32_t height) {
+  auto entry = [](std::uint16_t tag, bool is_long, std::uint32_t value) {
+    return little_endian(tag, 2) + little_endian(is_long ? 4 : 3, 2) + little_endian(1, 4) +
+           little_endian(value, 4);
+  };
+  const std::string directory =
+      little_endian(9, 2) + entry(256, true, width) + entry(257, true, height) +
+      entry(258, false, 16) + entry(259, false, 1) + entry(262, false, 1) +
+      entry(273, true, 8) + entry(277, false, 1) + entry(278, true, height) +
+      entry(279, true, 2) + little_endian(0, 4);
+  std::ofstream(file, std::ios::binary) << std::string("II*\0", 4) + little_endian(8, 4) + directory;
+}
+
+std::string read_error(const fs::path& file) {
+  try {
+    depth_images::read_depth_file(file);
+  } catch (const plexus::Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "read " << file;
+  return "";
+}
+
+// OpenCV's refusal of such a header was its assertion text ("pixels <= CV_IO_MAX_IMAGE_PIXELS
+// in function 'validateInputImageSize'") with no file name.
+TEST(DepthImages, ImagesOfAbsurdSizeAreErrorsNamingFileAndSize) {
+  ScratchDir tmp;
+  const fs::path huge = tmp.path() / "huge.png";
+  write_png_claiming(huge, 65536, 65536);
+  EXPECT_EQ(read_error(huge), "depth image " + huge.string() +
+                                  ": its header claims 65536 x 65536 pixels, more than the "
+                                  "67108864 a camera image may have");
+  // A TIFF's size is OpenCV's to check: its refusal comes back with the file's name.
+  const fs::path tiff = tmp.path() / "huge.tiff";
+  write_tiff_claiming(tiff, 65536, 65536);
+  EXPECT_EQ(read_error(tiff), "depth image " + tiff.string() +
+                                  ": OpenCV cannot decode it (pixels <= CV_IO_MAX_IMAGE_PIXELS)");
+  const fs::path pgm = tmp.path() / "huge.pgm";
+  std::ofstream(pgm, std::ios::binary) << "P5\n100000 100000\n65535\n" << std::string(16, '\0');
+  EXPECT_NE(read_error(pgm).find("huge.pgm: its header claims 100000 x 100000 pixels"),
+            std::string::npos);
+  std::ofstream(tmp.path() / "empty.png");
+  EXPECT_EQ(read_error(tmp.path() / "empty.png"),
+            "depth image " + (tmp.path() / "empty.png").string() + " is empty");
+}
+
+// A FIFO blocked in open; /dev/zero was read forever.
+TEST(DepthImages, InputsThatAreNotRegularFilesAreRefused) {
+  ScratchDir tmp;
+  const fs::path fifo = tmp.path() / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const fs::path& file : {fifo, fs::path("/dev/zero")}) {
+    const std::string kind = file == fifo ? "is a FIFO" : "is a character device";
+    EXPECT_NE(read_error(file).find(kind), std::string::npos) << read_error(file);
+    try {
+      depth_images::read_poses(file);
+      ADD_FAILURE() << "read poses from " << file;
+    } catch (const plexus::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(kind), std::string::npos) << e.what();
+    }
+  }
+  // A TUM folder whose depth.txt is a FIFO: that list is no pipeline parameter.
+  ASSERT_EQ(::mkfifo((tmp.path() / "depth.txt").c_str(), 0600), 0);
+  try {
+    depth_images::associate_tum(tmp.path(), 0.02);
+    ADD_FAILURE() << "associated a FIFO depth.txt";
+  } catch (const plexus::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("depth.txt' is a FIFO"), std::string::npos) << e.what();
+  }
+}
+
+TEST(DepthImages, PosesFarFromTheOriginAreErrorsAtTheirLine) {
+  ScratchDir tmp;
+  const fs::path file = tmp.path() / "poses.txt";
+  std::ofstream(file) << "0 0 0 0 0 0 1\n3e38 0 0 0 0 0 1\n";
+  try {
+    depth_images::read_poses(file);
+    ADD_FAILURE() << "read a 3e38 m translation";
+  } catch (const plexus::Error& e) {
+    EXPECT_EQ(std::string(e.what()), file.string() + ":2: translation 3e+38 (columns tx ty tz) "
+                                                     "is beyond 1000000 m from the origin: a "
+                                                     "broken pose");
+  }
 }
 
 }  // namespace

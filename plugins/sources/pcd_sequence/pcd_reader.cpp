@@ -309,7 +309,8 @@ PcdHeader parse_pcd_header(const char* bytes, std::size_t size, const std::strin
 }
 
 void PcdReader::read_file(const std::filesystem::path& file) {
-  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; fstat then refuses it.
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) {
     const int err = errno;
     if (err == ENOENT) fail(file.string(), "no such file");
@@ -321,7 +322,10 @@ void PcdReader::read_file(const std::filesystem::path& file) {
   } closer{fd};
   struct stat st {};
   if (::fstat(fd, &st) != 0) fail(file.string(), std::string("cannot stat: ") + std::strerror(errno));
-  if (!S_ISREG(st.st_mode)) fail(file.string(), "not a regular file");
+  if (!S_ISREG(st.st_mode)) fail(file.string(), "not a regular file (a FIFO, device, socket or folder)");
+  if (static_cast<std::uint64_t>(st.st_size) > kMaxPcdFileBytes)
+    fail(file.string(), "holds " + std::to_string(st.st_size) + " bytes, more than the " +
+                            std::to_string(kMaxPcdFileBytes) + " a frame's PCD file may have");
   file_size_ = static_cast<std::size_t>(st.st_size);
   if (file_bytes_.size() < file_size_) file_bytes_.resize(file_size_);
   std::size_t done = 0;
@@ -337,9 +341,13 @@ void PcdReader::read_file(const std::filesystem::path& file) {
 
 bool PcdReader::read(const std::filesystem::path& path, pcl::PointCloud<pcl::PointXYZ>& cloud,
                      std::vector<std::uint32_t>& labels) {
-  const std::string file = path.string();
   read_file(path);
-  header_ = parse_pcd_header(file_bytes_.data(), file_size_, file);
+  return decode(file_bytes_.data(), file_size_, path.string(), cloud, labels);
+}
+
+bool PcdReader::decode(const char* bytes, std::size_t size, const std::string& file,
+                       pcl::PointCloud<pcl::PointXYZ>& cloud, std::vector<std::uint32_t>& labels) {
+  header_ = parse_pcd_header(bytes, size, file);
   const PcdHeader& h = header_;
   const std::size_t n = static_cast<std::size_t>(h.points);
   const PcdField& fx = *h.find("x");
@@ -358,8 +366,8 @@ bool PcdReader::read(const std::filesystem::path& path, pcl::PointCloud<pcl::Poi
     else labels.clear();
   };
 
-  const char* data = file_bytes_.data() + h.data_offset;
-  const std::size_t available = file_size_ - h.data_offset;
+  const char* data = bytes + h.data_offset;
+  const std::size_t available = size - h.data_offset;
 
   if (h.data == PcdDataFormat::binary) {
     const std::size_t expected = n * h.point_step;
@@ -466,7 +474,7 @@ bool PcdReader::read(const std::filesystem::path& path, pcl::PointCloud<pcl::Poi
     std::vector<std::string_view> tokens;
     std::size_t pos = 0, point = 0;
     std::size_t line_number = 0;
-    for (const char* c = file_bytes_.data(); c < data; ++c) line_number += (*c == '\n');
+    for (const char* c = bytes; c < data; ++c) line_number += (*c == '\n');
     while (pos < available) {
       ++line_number;
       const char* eol = static_cast<const char*>(std::memchr(data + pos, '\n', available - pos));

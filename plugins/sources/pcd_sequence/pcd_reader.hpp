@@ -14,7 +14,9 @@
 // fields stored one after another, "_" padding fields left out — PCL's layout; decoded by
 // lzf_decompress below, faster than pcl::lzfDecompress), and gives the
 // same values as loadPCDFile bit for bit. Every malformed input throws plexus::Error naming
-// the file and what is wrong.
+// the file and what is wrong; sizes the header claims are checked against the file's bytes
+// before anything of that size is allocated, and only a regular file of at most
+// kMaxPcdFileBytes is read (a FIFO or a device is refused without blocking).
 #pragma once
 
 #include <array>
@@ -28,6 +30,9 @@
 #include <pcl/point_types.h>
 
 namespace pcd_sequence {
+
+// 1 GiB: a VGA frame of many fields is a few tens of MB; more is not a frame.
+inline constexpr std::uint64_t kMaxPcdFileBytes = std::uint64_t{1} << 30;
 
 enum class PcdDataFormat { ascii, binary, binary_compressed };
 const char* to_string(PcdDataFormat format);
@@ -78,6 +83,10 @@ class PcdReader {
   // returns true; otherwise clears `labels` and returns false.
   bool read(const std::filesystem::path& file, pcl::PointCloud<pcl::PointXYZ>& cloud,
             std::vector<std::uint32_t>& labels);
+  // The same from the `size` bytes of a whole file already in memory; `file` names it in
+  // error messages (read() is read_file + decode; the fuzz target calls this directly).
+  bool decode(const char* bytes, std::size_t size, const std::string& file,
+              pcl::PointCloud<pcl::PointXYZ>& cloud, std::vector<std::uint32_t>& labels);
 
   // The header of the file read last.
   const PcdHeader& header() const { return header_; }

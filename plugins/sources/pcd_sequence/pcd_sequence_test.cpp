@@ -2,6 +2,8 @@
 // (TUM and lepp3 params.txt), and the pcd_sequence source run through StageHarness exactly as a
 // pipeline loads it.
 #include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -505,6 +507,52 @@ TEST_F(TempDir, MissingFileIsNamed) {
   EXPECT_EQ(message, file.string() + ": no such file");
 }
 
+// Headers whose sizes cannot be the file's: each an error naming the file and the cause, found
+// before anything of the claimed size is allocated (WIDTH 2^31 of binary data would be 24 GiB).
+TEST_F(TempDir, AbsurdHeaderSizesAreErrorsNamingTheFile) {
+  const fs::path file = dir_ / "absurd.pcd";
+  PcdReader reader;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::vector<std::uint32_t> labels;
+  auto error_for = [&](const std::string& size_lines, const std::string& data) {
+    write_file(file, "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n" + size_lines + data);
+    return error_of([&] { reader.read(file, cloud, labels); });
+  };
+  const std::string named = file.string() + ": ";
+  EXPECT_EQ(error_for("WIDTH 2147483648\nHEIGHT 1\nPOINTS 2147483648\n", "DATA binary\n" +
+                                                                         std::string(24, '\0')),
+            named + "truncated binary data: expected 25769803776 bytes after the header, found 24");
+  EXPECT_EQ(error_for("WIDTH 4294967296\nHEIGHT 1\nPOINTS 4294967296\n", "DATA ascii\n"),
+            named + "bad header: WIDTH or HEIGHT beyond 2^32");
+  EXPECT_EQ(error_for("WIDTH 65536\nHEIGHT 65536\nPOINTS 4294967296\n", "DATA ascii\n0 0 0\n"),
+            named + "truncated ascii data: expected 4294967296 points, found 1");
+  EXPECT_EQ(error_for("WIDTH 2\nHEIGHT 2\nPOINTS 5\n", "DATA ascii\n"),
+            named + "size mismatch: POINTS 5 but WIDTH 2 x HEIGHT 2 = 4");
+  write_file(file, "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1\nWIDTH 1\nHEIGHT 1\n"
+                   "POINTS 1\nDATA ascii\n0 0 0\n");
+  EXPECT_EQ(error_of([&] { reader.read(file, cloud, labels); }),
+            named + "bad header: 3 FIELDS but 2 COUNT values");
+  // Compressed sizes past the end of the file: 2^32 - 1 compressed bytes claimed, 4 there.
+  std::string sizes(8, '\0');
+  const std::uint32_t claimed[2] = {0xffffffffu, 12u};
+  std::memcpy(&sizes[0], claimed, 8);
+  EXPECT_EQ(error_for("WIDTH 1\nHEIGHT 1\nPOINTS 1\n", "DATA binary_compressed\n" + sizes + "abcd"),
+            named + "truncated binary_compressed data: expected 4294967295 compressed bytes "
+                    "after the header, found 4");
+}
+
+// A FIFO blocked in open, /dev/zero was read forever.
+TEST_F(TempDir, CloudsThatAreNotRegularFilesAreRefused) {
+  const fs::path fifo = dir_ / "fifo.pcd";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  PcdReader reader;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::vector<std::uint32_t> labels;
+  for (const fs::path& file : {fifo, fs::path("/dev/zero")})
+    EXPECT_EQ(error_of([&] { reader.read(file, cloud, labels); }),
+              file.string() + ": not a regular file (a FIFO, device, socket or folder)");
+}
+
 TEST_F(TempDir, InconsistentCompressedSizesAreErrors) {
   PLEXUS_REQUIRE_SHARED_DATA(dir, "mosd_learn");
   const std::string original = slurp(dir / "learn0.pcd");
@@ -584,7 +632,32 @@ TEST_F(TempDir, PoseFileErrorsNameTheLine) {
   write_file(file, "# only a comment\n\n");
   EXPECT_TRUE(pcd_sequence::read_pose_file(file).empty());
   const std::string missing = error_of([&] { pcd_sequence::read_pose_file(dir_ / "absent.txt"); });
-  EXPECT_NE(missing.find("absent.txt: no such file"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("absent.txt': no such file"), std::string::npos) << missing;
+}
+
+// Finite poses that are no camera's: each a "FILE:LINE:" error, never a pose whose points
+// become NaN voxels downstream (a 3e38 translation did).
+TEST_F(TempDir, PoseFileRefusesBrokenPoses) {
+  const fs::path file = dir_ / "poses.txt";
+  auto error_for = [&](const std::string& text) {
+    write_file(file, text);
+    return error_of([&] { pcd_sequence::read_pose_file(file); });
+  };
+  const std::string ok = "1 0 0 0 0 0 0 1\n";
+  const std::string far = error_for(ok + "2 3e38 0 0 0 0 0 1\n");
+  EXPECT_NE(far.find(file.string() + ":2: translation (tx ty tz) (3e38 0 0) is beyond 1000000 m"),
+            std::string::npos) << far;
+  EXPECT_NE(error_for("0 0 -1000001 0 0 0 1\n").find(":1: translation (tx ty tz) (0 0 -1000001)"),
+            std::string::npos);
+  write_file(file, "0 0 -999999 0 0 0 1\n");  // within the bound: read as written
+  EXPECT_EQ(pcd_sequence::read_pose_file(file).at(0).world_from_camera.translation().z(), -999999);
+  EXPECT_NE(error_for(ok + "2 0 0 0 0 0 0 0\n").find(":2: quaternion (qx qy qz qw) = (0 0 0 0) has norm 0"),
+            std::string::npos);
+  // The norm of (1e200, 0, 0, 0) overflows to inf: still refused.
+  EXPECT_NE(error_for("0 0 0 1e200 0 0 0\n").find(":1: quaternion"), std::string::npos);
+  const std::string long_line = error_for(ok + "2 0 0 0 0 0 0 1" + std::string(5000, ' ') + "\n");
+  EXPECT_NE(long_line.find(file.string() + ":2: a line of 5015 bytes, longer than the 4096"),
+            std::string::npos) << long_line;
 }
 
 TEST_F(TempDir, PoseFileNormalisesSmallQuaternionDeviations) {
@@ -917,7 +990,7 @@ TEST_F(TempDir, Lepp3ParamsErrorsAreOnFormatAndSayWhatIsWrong) {
   };
   const std::string file = (dir_ / "params.txt").string();
   const std::string rows01 = lepp3_row("0 0 1", kLolaR, 0) + lepp3_row("0 0 1", kLolaR, 1);
-  EXPECT_NE(message_for("").find(file + ": no such file (format: lepp3 reads the poses from "
+  EXPECT_NE(message_for("").find(file + "': no such file (format: lepp3 reads the poses from "
                                         "params.txt beside the clouds)"),
             std::string::npos);
   EXPECT_NE(message_for(std::string(kLepp3Header) + rows01)
@@ -941,6 +1014,39 @@ TEST_F(TempDir, Lepp3ParamsErrorsAreOnFormatAndSayWhatIsWrong) {
   EXPECT_NE(message_for(rows01 + lepp3_row("0 0 1", "0.8 0 0 0 0.8 0 0 0 0.8", 2))
                 .find(file + ":3: rotation R is 0.2"),
             std::string::npos);
+  EXPECT_NE(message_for(rows01 + lepp3_row("3e38 0 1", kLolaR, 2))
+                .find(file + ":3: camera translation t (3e38 0 1) is beyond 1000000 m"),
+            std::string::npos);
+  EXPECT_NE(message_for(rows01 + "0 0 1 " + kLolaR + " 0 -2e6 0 0 0 2 1\n")
+                .find(file + ":3: stance-foot odometry t_stance_odo (0 -2e6 0) is beyond"),
+            std::string::npos);
+  // Entries whose determinant overflows to inf: refused, not orthonormalised into NaN.
+  EXPECT_NE(message_for(rows01 + lepp3_row("0 0 1", "1e300 1e300 0 -1e300 1e300 0 0 0 1e300", 2))
+                .find(file + ":3: rotation R"),
+            std::string::npos);
+}
+
+// A params.txt beside the clouds is no pipeline parameter, so nothing checked it before it
+// was opened: a FIFO there blocked in open, /dev/zero was read forever.
+TEST_F(TempDir, PoseFilesThatAreNotRegularFilesAreRefused) {
+  const fs::path fifo = dir_ / "fifo.txt";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const fs::path& file : {fifo, fs::path("/dev/zero")}) {
+    const std::string kind = file == fifo ? "is a FIFO" : "is a character device";
+    EXPECT_NE(error_of([&] { pcd_sequence::read_pose_file(file); }).find(kind), std::string::npos);
+    EXPECT_NE(error_of([&] { pcd_sequence::read_lepp3_params(file); }).find(kind),
+              std::string::npos);
+  }
+  write_tagged("cloud_0000.pcd", 0);
+  ::unlink(fifo.c_str());
+  ASSERT_EQ(::mkfifo((dir_ / "params.txt").c_str(), 0600), 0);
+  try {
+    StageHarness source("pcd_sequence", params("format: lepp3"));
+    ADD_FAILURE() << "configured with a FIFO for params.txt";
+  } catch (const plexus::ParamError& e) {
+    EXPECT_NE(std::string(e.what()).find("params.txt' is a FIFO, not a regular file"),
+              std::string::npos) << e.what();
+  }
 }
 
 // A RANSAC plane (1.5 cm threshold, PCL's fixed seed: repeatable) through the world-frame

@@ -4,7 +4,7 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
+#include <cstring>
 #include <map>
 #include <string>
 #include <string_view>
@@ -12,6 +12,7 @@
 #include <Eigen/SVD>
 
 #include "plexus/error.hpp"
+#include "plexus/text_file.hpp"
 
 namespace pcd_sequence {
 
@@ -37,30 +38,51 @@ bool parse_number(std::string_view s, double& out) {
   return ec == std::errc() && end == s.data() + s.size();
 }
 
-std::ifstream open_text(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) {
-    std::error_code ec;
-    if (!std::filesystem::exists(file, ec)) throw plexus::Error(file.string() + ": no such file");
-    throw plexus::Error(file.string() + ": cannot open");
+// Calls `line(text, number)` for each line of `text`. A line longer than kMaxPoseLineBytes is
+// an error: no pose line is anywhere near it, so the file is not a pose file.
+template <class Line>
+void for_each_line(const std::string& text, const std::string& file, Line&& line) {
+  int number = 0;
+  for (std::size_t pos = 0; pos < text.size();) {
+    ++number;
+    const char* eol = static_cast<const char*>(std::memchr(text.data() + pos, '\n', text.size() - pos));
+    const std::size_t end = eol ? static_cast<std::size_t>(eol - text.data()) : text.size();
+    if (end - pos > kMaxPoseLineBytes)
+      throw plexus::Error(file + ":" + std::to_string(number) + ": a line of " +
+                          std::to_string(end - pos) + " bytes, longer than the " +
+                          std::to_string(kMaxPoseLineBytes) + " a pose line may have");
+    line(std::string_view(text.data() + pos, end - pos), number);
+    pos = end + 1;
   }
-  return in;
+}
+
+// A translation column beyond kMaxTranslation metres: finite, but no camera is there (a 3e38
+// translation turns every point it moves into NaN voxels downstream).
+void check_translation(const std::string& where, const char* what, const double* t,
+                       const std::vector<std::string_view>& tokens, std::size_t first) {
+  if (std::abs(t[0]) <= kMaxTranslation && std::abs(t[1]) <= kMaxTranslation &&
+      std::abs(t[2]) <= kMaxTranslation)
+    return;
+  throw plexus::Error(where + what + " (" + std::string(tokens[first]) + " " +
+                      std::string(tokens[first + 1]) + " " + std::string(tokens[first + 2]) +
+                      ") is beyond " + std::to_string(static_cast<long>(kMaxTranslation)) +
+                      " m from the origin: a broken pose");
 }
 
 }  // namespace
 
 std::vector<StampedPose> read_pose_file(const std::filesystem::path& file) {
-  std::ifstream in = open_text(file);
+  return parse_pose_file(plexus::read_input_file(file, kMaxPoseFileBytes), file.string());
+}
+
+std::vector<StampedPose> parse_pose_file(const std::string& text, const std::string& file) {
   std::vector<StampedPose> poses;
   std::size_t columns = 0;  // 7 or 8, fixed by the first pose line
   int first_line = 0;
-  std::string text;
-  int line_number = 0;
-  while (std::getline(in, text)) {
-    ++line_number;
-    const auto tokens = split(text);
-    if (tokens.empty() || tokens[0].front() == '#') continue;
-    const std::string where = file.string() + ":" + std::to_string(line_number) + ": ";
+  for_each_line(text, file, [&](std::string_view line, int line_number) {
+    const auto tokens = split(line);
+    if (tokens.empty() || tokens[0].front() == '#') return;
+    const std::string where = file + ":" + std::to_string(line_number) + ": ";
     if (tokens.size() != 7 && tokens.size() != 8)
       throw plexus::Error(where + "malformed pose line: " + std::to_string(tokens.size()) +
                           " columns, expected 'stamp tx ty tz qx qy qz qw' or 'tx ty tz qx qy qz qw'");
@@ -82,10 +104,11 @@ std::vector<StampedPose> read_pose_file(const std::filesystem::path& file) {
                             std::to_string(i + 1));
     }
     const double* p = columns == 8 ? v + 1 : v;
+    check_translation(where, "translation (tx ty tz)", p, tokens, columns - 7);
     // TUM order: qx qy qz qw; Eigen's constructor takes (w, x, y, z).
     Eigen::Quaterniond q(p[6], p[3], p[4], p[5]);
     const double norm = q.norm();
-    if (std::abs(norm - 1.0) > kQuaternionNormTolerance)
+    if (!(std::abs(norm - 1.0) <= kQuaternionNormTolerance))  // a norm of inf (1e200 entries) too
       throw plexus::Error(where + "quaternion (qx qy qz qw) = (" + std::string(tokens[columns - 4]) +
                           " " + std::string(tokens[columns - 3]) + " " +
                           std::string(tokens[columns - 2]) + " " + std::string(tokens[columns - 1]) +
@@ -97,25 +120,24 @@ std::vector<StampedPose> read_pose_file(const std::filesystem::path& file) {
     pose.world_from_camera = Eigen::Translation3d(p[0], p[1], p[2]) * q;
     pose.line = line_number;
     poses.push_back(pose);
-  }
-  if (in.bad()) throw plexus::Error(file.string() + ": read failed");
+  });
   return poses;
 }
 
 std::vector<Lepp3Row> read_lepp3_params(const std::filesystem::path& file) {
+  return parse_lepp3_params(plexus::read_input_file(file, kMaxPoseFileBytes), file.string());
+}
+
+std::vector<Lepp3Row> parse_lepp3_params(const std::string& text, const std::string& file) {
   // Columns: t (0-2), R row by row (3-11), stance-foot odometry (12-14), phi_z_odo (15),
   // stance (16), frame_num (17), stamp (18).
   constexpr std::size_t kRotation = 3, kStanceOdometry = 12, kPhiZOdometry = 15, kFrameNum = 17;
-  std::ifstream in = open_text(file);
   std::vector<Lepp3Row> rows;
   std::map<std::int64_t, int> line_of_frame;
-  std::string text;
-  int line_number = 0;
-  while (std::getline(in, text)) {
-    ++line_number;
-    const auto tokens = split(text);
-    if (tokens.empty() || tokens[0].front() == '#') continue;
-    const std::string where = file.string() + ":" + std::to_string(line_number) + ": ";
+  for_each_line(text, file, [&](std::string_view line, int line_number) {
+    const auto tokens = split(line);
+    if (tokens.empty() || tokens[0].front() == '#') return;
+    const std::string where = file + ":" + std::to_string(line_number) + ": ";
     if (tokens.size() != kLepp3Columns)
       throw plexus::Error(where + "malformed lepp3 row: " + std::to_string(tokens.size()) +
                           " columns, expected " + std::to_string(kLepp3Columns) +
@@ -129,6 +151,9 @@ std::vector<Lepp3Row> read_lepp3_params(const std::filesystem::path& file) {
         throw plexus::Error(where + "lepp3 row holds a NaN or infinite value in column " +
                             std::to_string(i + 1));
     }
+    check_translation(where, "camera translation t", v, tokens, 0);
+    check_translation(where, "stance-foot odometry t_stance_odo", v + kStanceOdometry, tokens,
+                      kStanceOdometry);
     const double frame = v[kFrameNum];
     if (frame < 0 || frame != std::floor(frame) || frame > 1e15)
       throw plexus::Error(where + "frame_num (column " + std::to_string(kFrameNum + 1) + ") '" +
@@ -145,13 +170,14 @@ std::vector<Lepp3Row> read_lepp3_params(const std::filesystem::path& file) {
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) camera_from_world(r, c) = v[kRotation + 3 * r + c];
     const Eigen::Matrix3d raw = camera_from_world.transpose();
-    if (raw.determinant() <= 0)
+    // Written so that a NaN (entries near 1e300 overflow the SVD) is refused too.
+    if (!(raw.determinant() > 0))
       throw plexus::Error(where + "rotation R has determinant " + std::to_string(raw.determinant()) +
                           ": a reflection or degenerate, not a rotation");
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(raw, Eigen::ComputeFullU | Eigen::ComputeFullV);
     Eigen::Matrix3d rotation = svd.matrixU() * svd.matrixV().transpose();
     const double deviation = (rotation - raw).cwiseAbs().maxCoeff();
-    if (deviation > kLepp3RotationTolerance)
+    if (!(deviation <= kLepp3RotationTolerance))
       throw plexus::Error(where + "rotation R is " + std::to_string(deviation) +
                           " (largest entry) from the nearest rotation, more than " +
                           std::to_string(kLepp3RotationTolerance));
@@ -165,8 +191,7 @@ std::vector<Lepp3Row> read_lepp3_params(const std::filesystem::path& file) {
         odometry_yaw * (Eigen::Vector3d(v[0], v[1], v[2]) + stance_odometry);
     row.pose.line = line_number;
     rows.push_back(row);
-  }
-  if (in.bad()) throw plexus::Error(file.string() + ": read failed");
+  });
   return rows;
 }
 
