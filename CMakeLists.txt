@@ -48,6 +48,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io filters kdtree search sample
 
 include(cmake/PlexusPlugin.cmake)
 include(cmake/PlexusFuzz.cmake)
+include(cmake/PlexusSanitize.cmake)
 if(PLEXUS_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
@@ -72,6 +73,7 @@ if(PLEXUS_BUILD_BENCH)
 endif()
 
 include(cmake/PlexusInstall.cmake)
+plexus_sanitize_plugins()
 
 # Tests run the plugins of this build: make every test depend on every plugin.
 if(PLEXUS_BUILD_TESTS)

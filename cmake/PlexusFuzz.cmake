@@ -13,8 +13,9 @@ if(PLEXUS_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 if(PLEXUS_FUZZ)
   # Coverage instrumentation for everything plexus builds; libFuzzer's main only in the targets.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # The sanitizers come from cmake/PlexusSanitize.cmake (address,undefined unless
+  # PLEXUS_SANITIZE says otherwise), included after this file.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 function(plexus_add_fuzz_target)

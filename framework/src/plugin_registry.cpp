@@ -1,6 +1,8 @@
 // Plugin loading with Boost.DLL: search order, immediate binding, ABI and duplicate checks.
 #include "plexus/plugin_registry.hpp"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <set>
@@ -91,6 +93,12 @@ PluginRegistry PluginRegistry::load(const std::vector<fs::path>& search_path) {
         registry.failures_.push_back({file, "cannot load: " + dlerror_text(e)});
         continue;
       }
+#ifdef PLEXUS_KEEP_PLUGINS_LOADED
+      // Sanitizer builds only (cmake/PlexusSanitize.cmake): the library is never unmapped, so
+      // LeakSanitizer's report at exit names its frames (an unloaded library's are
+      // "<unknown module>") and the suppressions by library in cmake/lsan.supp can match.
+      ::dlopen(file.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+#endif
       if (!lib->library.has("plexus_abi_version") || !lib->library.has("plexus_manifest")) {
         registry.failures_.push_back(
             {file, "not a plexus plugin: it exports no plexus_abi_version/plexus_manifest "

@@ -120,7 +120,11 @@ int keep_alive_scenario() {
   if (!library_is_mapped(file)) return 12;  // unloaded under a live value
   if (static_cast<const test::TestValue*>(value.get())->value != 42) return 13;
   value.reset();
+#ifdef PLEXUS_KEEP_PLUGINS_LOADED
+  if (!library_is_mapped(file)) return 15;  // a sanitizer build keeps every plugin mapped
+#else
   if (library_is_mapped(file)) return 14;   // never unloaded
+#endif
   return 0;
 }
 

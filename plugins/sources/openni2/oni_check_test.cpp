@@ -141,7 +141,9 @@ class OniBuilder {
 
   static Bytes little_endian(std::uint64_t v, int n) {
     Bytes out;
-    for (int i = 0; i < n; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+    // Bytes past the 8th (a 16- or 20-byte zero entry) are 0; shifting a uint64 by 64 or more
+    // is undefined.
+    for (int i = 0; i < n; ++i) out.push_back(static_cast<std::uint8_t>(i < 8 ? v >> (8 * i) : 0));
     return out;
   }
 
