@@ -525,6 +525,27 @@ TEST_F(CliTest, ValidateRefusesParametersThatContradictEachOther) {
                                         "[1, 1, 0.5]: crop_box: min must be below max on every "
                                         "axis, but on z min is 1 m and max is 0.5 m"),
             std::string::npos) << c.err;
+
+  // Checks of parameters that depend on each other (lccp) or on their values' kind
+  // (segmentation_eval's labels), both reported in one validation.
+  const auto seg = write("seg.yaml",
+                         "pipeline: p\nstages:\n"
+                         "  source: { use: synthetic }\n"
+                         "  seg: { use: lccp, inputs: { cloud: source.cloud },\n"
+                         "         params: { voxel_resolution: 0.05, seed_resolution: 0.01 } }\n"
+                         "  eval: { use: segmentation_eval,\n"
+                         "          inputs: { clusters: seg.clusters, labels: source.labels },\n"
+                         "          params: { invalid_labels: [1.5] } }\n");
+  auto s = plexus({"validate", seg.string()});
+  EXPECT_EQ(s.exit_code, 1);
+  EXPECT_NE(s.err.find(seg.string() + ":5:61: error: stage 'seg' (lccp): parameter "
+                                       "'seed_resolution' = 0.01: seed_resolution is below "
+                                       "voxel_resolution"),
+            std::string::npos) << s.err;
+  EXPECT_NE(s.err.find(seg.string() + ":8:37: error: stage 'eval' (segmentation_eval): parameter "
+                                       "'invalid_labels' = [1.5]: 'invalid_labels' holds 1.5, "
+                                       "which is not a label"),
+            std::string::npos) << s.err;
 }
 
 TEST_F(CliTest, HostileInputsFoundByFuzzingAreClearErrors) {

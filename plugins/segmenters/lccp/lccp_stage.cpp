@@ -12,6 +12,32 @@
 namespace plexus::segmenters {
 namespace {
 
+// The options the parameters give; seed_resolution below voxel_resolution is a ParamError
+// (a contract check, so `plexus validate` reports it too).
+LccpOptions read_lccp_options(const plexus::Params& p) {
+  LccpOptions options;
+  options.plane_threshold = p.real("plane_threshold");
+  options.ransac_iterations = static_cast<int>(p.integer("ransac_iterations"));
+  options.min_plane_fraction = p.real("min_plane_fraction");
+  options.voxel_resolution = p.real("voxel_resolution");
+  options.seed_resolution = p.real("seed_resolution");
+  options.spatial_importance = p.real("spatial_importance");
+  options.normal_importance = p.real("normal_importance");
+  options.single_camera_transform = p.boolean("single_camera_transform");
+  options.concavity_tolerance = p.real("concavity_tolerance");
+  options.smoothness_threshold = p.real("smoothness_threshold");
+  options.extended_convexity = p.boolean("extended_convexity");
+  options.sanity_criterion = p.boolean("sanity_criterion");
+  const SizeLimits limits = read_size_params(p);
+  options.min_points = limits.min_points;
+  options.max_points = limits.max_points;
+  if (options.seed_resolution < options.voxel_resolution)
+    throw plexus::ParamError("seed_resolution",
+                             "seed_resolution is below voxel_resolution: every supervoxel "
+                             "would be one voxel");
+  return options;
+}
+
 class Lccp final : public plexus::Stage {
  public:
   static plexus::StageContract contract() {
@@ -72,32 +98,12 @@ class Lccp final : public plexus::Stage {
                    .doc("a junction is convex only when a common neighbour agrees (k = 1)"))
         .param(ParamSpec::boolean("sanity_criterion", d.sanity_criterion)
                    .doc("refuse convex junctions seen edge-on"))
-;
+        .check(plexus::check_by_throwing([](const plexus::Params& p) { read_lccp_options(p); }));
     declare_size_params(builder, d.min_points);
     return builder.build();
   }
 
-  void configure(const plexus::Params& p) override {
-    options_.plane_threshold = p.real("plane_threshold");
-    options_.ransac_iterations = static_cast<int>(p.integer("ransac_iterations"));
-    options_.min_plane_fraction = p.real("min_plane_fraction");
-    options_.voxel_resolution = p.real("voxel_resolution");
-    options_.seed_resolution = p.real("seed_resolution");
-    options_.spatial_importance = p.real("spatial_importance");
-    options_.normal_importance = p.real("normal_importance");
-    options_.single_camera_transform = p.boolean("single_camera_transform");
-    options_.concavity_tolerance = p.real("concavity_tolerance");
-    options_.smoothness_threshold = p.real("smoothness_threshold");
-    options_.extended_convexity = p.boolean("extended_convexity");
-    options_.sanity_criterion = p.boolean("sanity_criterion");
-    const SizeLimits limits = read_size_params(p);
-    options_.min_points = limits.min_points;
-    options_.max_points = limits.max_points;
-    if (options_.seed_resolution < options_.voxel_resolution)
-      throw plexus::ParamError("seed_resolution",
-                               "seed_resolution is below voxel_resolution: every supervoxel "
-                               "would be one voxel");
-  }
+  void configure(const plexus::Params& p) override { options_ = read_lccp_options(p); }
 
   void process(plexus::StageContext& ctx) override {
     const auto cloud = ctx.input<plexus::Cloud>("cloud");

@@ -63,6 +63,10 @@ class SegmentationEval final : public plexus::Stage {
                    .range(0, 4294967295.0)
                    .doc("labels >= this, neither invalid nor background, are segments (mOSD: "
                         "20 with background [1..9])"))
+        .check(plexus::check_by_throwing([](const plexus::Params& p) {
+          label_list(p, "invalid_labels");
+          label_list(p, "background_labels");
+        }))
         .build();
   }
 
