@@ -9,6 +9,8 @@ add_library(plexus SHARED
   src/results.cpp
   src/series.cpp
   src/types.cpp
+  src/robot_types.cpp
+  src/kinematics.cpp
   src/diagnostics.cpp
   src/plugin_registry.cpp
   src/yaml_document.cpp

@@ -9,6 +9,7 @@ plexus_add_test(NAME framework_test SOURCES
   plugin_registry_test.cpp
   executor_test.cpp
   atomic_file_test.cpp
+  kinematics_test.cpp
   file_glob_test.cpp
   filter_output_test.cpp
   frame_files_test.cpp
