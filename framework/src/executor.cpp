@@ -23,8 +23,9 @@ double ms_since(Clock::time_point start) {
 
 class TickContext final : public StageContext {
  public:
-  TickContext(const ValidatedStage& stage, Results& results)
-      : stage_(stage), results_(results),
+  TickContext(const ValidatedStage& stage, Results& results,
+              const std::optional<double>& tick_stamp)
+      : stage_(stage), results_(results), tick_stamp_(tick_stamp),
         inputs_(stage.type->contract.inputs.size()),
         outputs_(stage.type->contract.outputs.size()) {}
 
@@ -36,6 +37,13 @@ class TickContext final : public StageContext {
       throw PluginBug("stage '" + stage_.id + "' called end_of_stream() but is a " +
                              to_string(stage_.type->contract.kind) + ", not a source");
     ended_ = true;
+  }
+  std::optional<double> tick_stamp() const override { return tick_stamp_; }
+  void set_stamp(double seconds) override {
+    if (stage_.type->contract.kind != StageKind::source)
+      throw PluginBug("stage '" + stage_.id + "' called set_stamp() but is a " +
+                      to_string(stage_.type->contract.kind) + ", not a source");
+    stamp_ = seconds;
   }
 
   std::shared_ptr<const void> raw_input(const std::string& port,
@@ -75,10 +83,12 @@ class TickContext final : public StageContext {
   void begin_tick(std::int64_t frame) {
     frame_ = frame;
     ended_ = false;
+    stamp_.reset();
     std::fill(outputs_.begin(), outputs_.end(), nullptr);
     std::fill(inputs_.begin(), inputs_.end(), nullptr);
   }
   bool ended() const { return ended_; }
+  const std::optional<double>& stamp() const { return stamp_; }
   const std::shared_ptr<const void>& produced(std::size_t port) const { return outputs_[port]; }
   void set_input(std::size_t port, std::shared_ptr<const void> value) {
     inputs_[port] = std::move(value);
@@ -87,6 +97,8 @@ class TickContext final : public StageContext {
  private:
   const ValidatedStage& stage_;
   Results& results_;
+  const std::optional<double>& tick_stamp_;  // the executor's, set by the clock each tick
+  std::optional<double> stamp_;
   std::vector<std::shared_ptr<const void>> inputs_;
   std::vector<std::shared_ptr<const void>> outputs_;
   std::int64_t frame_ = 0;
@@ -136,6 +148,8 @@ struct Executor::Impl {
   std::vector<std::vector<std::size_t>> downstream;
   std::vector<std::size_t> upstream_count;
   std::vector<std::size_t> sources, others;
+  std::optional<std::size_t> clock;     // the `clock:` source, run before the other sources
+  std::optional<double> tick_stamp;     // its stamp this tick, which every stage sees
   std::vector<bool> finished;
 
   std::string where(std::size_t i, std::int64_t frame) const {
@@ -182,18 +196,36 @@ struct Executor::Impl {
     return outcome;
   }
 
-  // Tick phase 1: the sources, side by side. Returns whether one ended its stream, in which
-  // case the frame does not exist.
+  // Tick phase 1: the clock source first, when the pipeline names one (its stamp is the
+  // tick's), then the other sources side by side. Returns whether one ended its stream, in
+  // which case the frame does not exist.
   bool run_sources(Tick& tick, internal::ThreadPool* pool) {
     auto run_one = [&](std::size_t i) {
       tick.outcome[i] = run_stage(i, tick.frame, tick.message[i]);
     };
-    if (pool && sources.size() > 1) {
+    std::vector<std::size_t> rest = sources;
+    tick_stamp.reset();
+    if (clock) {
+      run_one(*clock);
+      if (contexts[*clock]->ended()) return true;
+      rest.erase(std::find(rest.begin(), rest.end(), *clock));
+      if (tick.outcome[*clock] == Outcome::ran) {
+        tick_stamp = contexts[*clock]->stamp();
+        if (!tick_stamp) {
+          tick.outcome[*clock] = Outcome::failed;
+          tick.message[*clock] = where(*clock, tick.frame) + ": plugin bug in " +
+                                 plugin_of(*clock) + ": it is the pipeline's clock but set " +
+                                 "no stamp (StageContext::set_stamp) on this frame";
+        }
+      }
+      if (tick.outcome[*clock] != Outcome::ran) return false;  // the others skip: no stamp
+    }
+    if (pool && rest.size() > 1) {
       std::vector<std::function<void()>> tasks;
-      for (auto i : sources) tasks.push_back([&, i] { run_one(i); });
+      for (auto i : rest) tasks.push_back([&, i] { run_one(i); });
       run_all(*pool, tasks);
     } else {
-      for (auto i : sources) run_one(i);
+      for (auto i : rest) run_one(i);
     }
     bool ended = false;
     for (auto i : sources) ended = ended || contexts[i]->ended();
@@ -305,6 +337,7 @@ Executor::Executor(const ValidatedPipeline& pipeline, const PluginRegistry& regi
     for (auto u : ups) m.downstream[u].push_back(i);
     m.upstream_count[i] = ups.size();
     (s.type->contract.kind == StageKind::source ? m.sources : m.others).push_back(i);
+    if (m.pipeline.config.clock == s.id) m.clock = i;
 
     const std::string who = "stage '" + s.id + "' (" + s.type->contract.name + ")";
     try {
@@ -323,7 +356,7 @@ Executor::Executor(const ValidatedPipeline& pipeline, const PluginRegistry& regi
       d.error(config.where, who + ": " + e.what());
     }
     if (m.instances.size() == i) m.instances.push_back(nullptr);
-    m.contexts.push_back(std::make_unique<TickContext>(s, m.reports[i].results));
+    m.contexts.push_back(std::make_unique<TickContext>(s, m.reports[i].results, m.tick_stamp));
   }
   if (!d.ok()) {
     // Close what was opened before reporting.

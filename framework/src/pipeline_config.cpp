@@ -79,7 +79,7 @@ struct FileContent {
 };
 
 const std::vector<std::string> kTopKeys = {"pipeline", "doc",      "extends", "threads",
-                                           "frames",   "on_error", "stages"};
+                                           "frames",   "on_error", "clock",   "stages"};
 const std::vector<std::string> kStageKeys = {"use", "params", "inputs", "enabled", "doc"};
 
 bool scalar_to_bool(const RawValue& v, bool& out) {
@@ -106,6 +106,17 @@ void parse_on_error(const RawValue& v, OnError& out, Diagnostics& d) {
   else
     d.error(v.where, "'on_error' must be 'stop' or 'skip_frame', not " + v.describe() +
                          did_you_mean(v.scalar, {"stop", "skip_frame"}));
+}
+
+void parse_clock(const RawValue& v, PipelineConfig& c, Diagnostics& d) {
+  if (auto id = expect_string(v, "'clock'", d)) {
+    if (id->empty()) {
+      d.error(v.where, "'clock' must name a source stage, not ''");
+      return;
+    }
+    c.clock = *id;
+    c.clock_where = v.where;
+  }
 }
 
 void parse_threads(const RawValue& v, PipelineConfig& c, Diagnostics& d) {
@@ -234,6 +245,8 @@ FileContent parse_file(const RawValue& root, const std::string& name, const fs::
     } else if (key == "on_error") {
       parse_on_error(v, content.config.on_error, d);
       content.on_error_written = true;
+    } else if (key == "clock") {
+      parse_clock(v, content.config, d);
     } else if (key == "stages") {
       has_stages = true;
       if (v.kind != RawValue::Kind::mapping) {
@@ -252,7 +265,7 @@ FileContent parse_file(const RawValue& root, const std::string& name, const fs::
     } else {
       d.error(k.where, "unknown key '" + key + "'" + did_you_mean(key, kTopKeys) +
                            "; a pipeline file has pipeline, doc, extends, threads, frames, "
-                           "on_error, stages");
+                           "on_error, clock, stages");
     }
   }
   if (!has_stages && !content.extends)
@@ -276,6 +289,10 @@ void merge_into(PipelineConfig& base, FileContent&& derived, Diagnostics& d) {
   }
   if (derived.config.frames) base.frames = derived.config.frames;
   if (derived.on_error_written) base.on_error = derived.config.on_error;
+  if (!derived.config.clock.empty()) {
+    base.clock = derived.config.clock;
+    base.clock_where = derived.config.clock_where;
+  }
   for (auto& patch : derived.stages) {
     StageConfig* existing = base.find_stage(patch.stage.id);
     if (!existing) {

@@ -261,7 +261,16 @@ void run_param_checks(const StageContract& contract, const Params& params,
                       const std::string& who, const SourceLocation& stage_where,
                       Diagnostics& d) {
   ParamProblems problems;
-  for (const auto& check : contract.checks) check(params, problems);
+  for (const auto& check : contract.checks) {
+    // A check reports through `problems`; anything it throws is the plugin's bug, reported
+    // at the stage so the other problems of the pipeline still are.
+    try {
+      check(params, problems);
+    } catch (const std::exception& e) {
+      d.error(stage_where, who + ": plugin bug: a parameter check of stage type '" +
+                               contract.name + "' threw instead of reporting: " + e.what());
+    }
+  }
   for (const auto& p : problems.items()) {
     auto it = settings.find(p.param);
     const bool set = it != settings.end();
@@ -338,6 +347,7 @@ class PipelineValidator {
 
   ValidatedPipeline run() {
     resolve_stage_types();
+    check_clock();
     connect_inputs();
     const bool ordered = order_stages();
     if (ordered) follow_port_properties();
@@ -402,6 +412,37 @@ class PipelineValidator {
     }
     if (nodes_.empty() && d_.ok())
       d_.error({config_.file.string()}, "the pipeline has no enabled stages");
+  }
+
+  // Phase 1b: `clock:` names an enabled source stage.
+  void check_clock() {
+    if (config_.clock.empty()) return;
+    std::vector<std::string> sources;
+    for (std::size_t n = 0; n < nodes_.size(); ++n)
+      if (contract_of(n).kind == StageKind::source) sources.push_back(config_of(n).id);
+    std::string listed;
+    for (const auto& id : sources) listed += (listed.empty() ? "" : ", ") + id;
+    const std::string choices =
+        sources.empty() ? "; the pipeline has no source" : "; its sources are " + listed;
+    const StageConfig* stage = config_.find_stage(config_.clock);
+    if (!stage) {
+      d_.error(config_.clock_where, "'clock' names stage '" + config_.clock +
+                                        "', which the pipeline does not have" +
+                                        did_you_mean(config_.clock, sources) + choices);
+      return;
+    }
+    if (!stage->enabled) {
+      d_.error(config_.clock_where,
+               "'clock' names stage '" + config_.clock + "', which is disabled" + choices);
+      return;
+    }
+    auto it = node_of_.find(config_.clock);
+    if (it == node_of_.end()) return;  // its type is unknown: reported already
+    if (contract_of(it->second).kind != StageKind::source)
+      d_.error(config_.clock_where, "'clock' names " + who_of(*stage) + ", a " +
+                                        to_string(contract_of(it->second).kind) +
+                                        "; the clock is a source whose frames stamp the ticks" +
+                                        choices);
   }
 
   // Phase 2: each written input to an output of the right type that these parameters produce.
@@ -675,6 +716,7 @@ std::string ValidatedPipeline::resolved_yaml() const {
   y << "threads: " << threads << "\n";
   if (config.frames) y << "frames: " << *config.frames << "\n";
   y << "on_error: " << (config.on_error == OnError::stop ? "stop" : "skip_frame") << "\n";
+  if (!config.clock.empty()) y << "clock: " << config.clock << "\n";
   y << "stages:\n";
   for (const auto& s : stages) {
     y << "  " << s.id << ":\n    use: " << s.type->contract.name << "\n";

@@ -34,6 +34,13 @@ class HarnessContext final : public StageContext {
                              "not a source");
     ended_ = true;
   }
+  std::optional<double> tick_stamp() const override { return tick_stamp_; }
+  void set_stamp(double seconds) override {
+    if (contract_.kind != StageKind::source)
+      throw PluginBug("stage type '" + contract_.name + "' called set_stamp() but is not a "
+                             "source");
+    stamp_ = seconds;
+  }
   std::shared_ptr<const void> raw_input(const std::string& port, const char* type) const override {
     return inputs_[index(contract_.inputs, port, type, "read input")];
   }
@@ -62,6 +69,8 @@ class HarnessContext final : public StageContext {
   Results results_;
   std::int64_t frame_ = 0;
   bool ended_ = false;
+  std::optional<double> tick_stamp_;
+  std::optional<double> stamp_;
 };
 
 }  // namespace
@@ -130,6 +139,7 @@ void StageHarness::run() {
                              impl_->type->contract.inputs[i].name + "' was not set");
   std::fill(ctx.outputs_.begin(), ctx.outputs_.end(), nullptr);
   ctx.ended_ = false;
+  ctx.stamp_.reset();
   impl_->stage->process(ctx);
   ++ctx.frame_;
 }
@@ -157,6 +167,11 @@ std::shared_ptr<const void> StageHarness::raw_output(const std::string& port,
                                  "' produced nothing on output '" + port + "' this tick");
   return v;
 }
+
+void StageHarness::set_tick_stamp(std::optional<double> seconds) {
+  impl_->ctx->tick_stamp_ = seconds;
+}
+std::optional<double> StageHarness::stamp() const { return impl_->ctx->stamp_; }
 
 Results& StageHarness::results() { return impl_->ctx->results_; }
 std::int64_t StageHarness::frame() const { return impl_->ctx->frame_; }

@@ -282,6 +282,45 @@ TEST(Executor, ThePipelinesFramesKeyLimitsTheRunUnlessOverridden) {
   EXPECT_EQ(run(p, options).frames, 6);
 }
 
+// The pipeline's clock runs before the other sources; its stamp is every tick's stamp.
+TEST(Executor, TheClockSourcesStampIsEveryTicksStamp) {
+  const std::string stages =
+      "stages:\n"
+      "  camera: { use: counter_source, params: { count: 5, stamp_ms: 100 } }\n"
+      "  joints: { use: tick_stamp_source }\n"
+      "  out: { use: text_sink, params: { path: stamps.txt }, inputs: { value: joints.value } }\n";
+  for (int threads : {1, 8}) {
+    TempDir dir;
+    const auto report = run(build("pipeline: clocked\nclock: camera\nthreads: " +
+                                      std::to_string(threads) + "\n" + stages,
+                                  dir.path()));
+    EXPECT_TRUE(report.failure.empty()) << report.failure;
+    EXPECT_EQ(report.frames, 5);
+    EXPECT_EQ(read_file(dir.path() / "stamps.txt"),
+              "frame 0: 0\nframe 1: 100\nframe 2: 200\nframe 3: 300\nframe 4: 400\n")
+        << threads << " threads";
+  }
+  TempDir dir;
+  const auto unclocked = run(build("pipeline: unclocked\n" + stages, dir.path()));
+  EXPECT_NE(read_file(dir.path() / "stamps.txt").find("frame 0: -1\n"), std::string::npos);
+}
+
+TEST(Executor, AClockThatSetsNoStampIsAPluginBugAndTheOtherSourcesSkip) {
+  TempDir dir;
+  const auto report = run(build("pipeline: p\nclock: camera\n"
+                                "stages:\n"
+                                "  camera: { use: counter_source, params: { count: 5 } }\n"
+                                "  joints: { use: tick_stamp_source }\n"
+                                "  out: { use: text_sink, params: { path: s.txt }, "
+                                "inputs: { value: joints.value } }\n",
+                                dir.path()));
+  EXPECT_NE(report.failure.find("stage 'camera' (counter_source), frame 0: plugin bug in"),
+            std::string::npos) << report.failure;
+  EXPECT_NE(report.failure.find("it is the pipeline's clock but set no stamp"),
+            std::string::npos) << report.failure;
+  EXPECT_EQ(stage(report, "joints").ms.count(), 0u) << "the other sources ran without a stamp";
+}
+
 TEST(Percentile, InterpolatesBetweenRanks) {
   EXPECT_EQ(percentile({}, 50), 0.0);
   EXPECT_DOUBLE_EQ(percentile({3, 1, 2}, 50), 2.0);

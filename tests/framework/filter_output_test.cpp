@@ -19,6 +19,8 @@ class RecordingContext final : public StageContext {
   const std::string& stage_id() const override { return id_; }
   Results& results() override { return results_; }
   void end_of_stream() override {}
+  std::optional<double> tick_stamp() const override { return std::nullopt; }
+  void set_stamp(double) override {}
   std::shared_ptr<const void> raw_input(const std::string&, const char*) const override {
     return nullptr;
   }

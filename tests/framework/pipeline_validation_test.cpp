@@ -43,6 +43,33 @@ TEST(Validation, AValidPipelineComesOutInTopologicalOrder) {
   EXPECT_EQ(c.pipeline.stages[2].params.path("path"), "/out/run/values.txt");
 }
 
+// `clock:` must name an enabled source; each mistake at the clock's value.
+TEST(Validation, TheClockNamesAnEnabledSource) {
+  const std::string stages =
+      "stages:\n"
+      "  camera: { use: counter_source }\n"
+      "  spare: { use: counter_source, enabled: false }\n"
+      "  acc: { use: accumulate, inputs: { value: camera.value } }\n";
+  auto ok = check("pipeline: t\nclock: camera\n" + stages);
+  EXPECT_TRUE(ok.diagnostics.ok()) << ok.diagnostics.text();
+  EXPECT_NE(ok.pipeline.resolved_yaml().find("\nclock: camera\n"), std::string::npos);
+
+  auto typo = check("pipeline: t\nclock: camra\n" + stages);
+  ASSERT_EQ(typo.diagnostics.items().size(), 1u) << typo.diagnostics.text();
+  EXPECT_EQ(typo.diagnostics.items()[0].where.line, 2);
+  EXPECT_EQ(typo.diagnostics.items()[0].where.column, 8);
+  EXPECT_NE(typo.diagnostics.text().find("'clock' names stage 'camra', which the pipeline does "
+                                         "not have (did you mean 'camera'?); its sources are "
+                                         "camera"),
+            std::string::npos) << typo.diagnostics.text();
+  auto filter = check("pipeline: t\nclock: acc\n" + stages);
+  EXPECT_NE(filter.diagnostics.text().find("'clock' names stage 'acc' (accumulate), a filter"),
+            std::string::npos) << filter.diagnostics.text();
+  auto disabled = check("pipeline: t\nclock: spare\n" + stages);
+  EXPECT_NE(disabled.diagnostics.text().find("'clock' names stage 'spare', which is disabled"),
+            std::string::npos) << disabled.diagnostics.text();
+}
+
 TEST(Validation, UnknownStageTypeSuggestsAndListsFailedLibraries) {
   const PluginRegistry with_bad = PluginRegistry::load(
       {test::binary_dir() / "tests" / "plugins", test::binary_dir() / "tests" / "bad_plugins"});

@@ -35,21 +35,40 @@ class CounterSource final : public plexus::Stage {
         .param(ParamSpec::integer("count", 10).at_least(0).doc("frames before the end"))
         .param(ParamSpec::integer("start", 0).doc("first value"))
         .param(ParamSpec::integer("delay_ms", 0).range(0, 10000).unit("ms").doc("sleep per frame"))
+        .param(ParamSpec::integer("stamp_ms", 0).at_least(0).unit("ms")
+                   .doc("frame k's stamp is k × stamp_ms; 0 sets no stamp"))
         .build();
   }
   void configure(const plexus::Params& p) override {
     count_ = p.integer("count");
     start_ = p.integer("start");
     delay_ = p.integer("delay_ms");
+    stamp_ms_ = p.integer("stamp_ms");
   }
   void process(plexus::StageContext& ctx) override {
     if (ctx.frame() >= count_) return ctx.end_of_stream();
     pause(delay_);
+    if (stamp_ms_ > 0) ctx.set_stamp(double(ctx.frame() * stamp_ms_) / 1000.0);
     ctx.output("value", TestValue{start_ + ctx.frame()});
   }
 
  private:
-  std::int64_t count_ = 0, start_ = 0, delay_ = 0;
+  std::int64_t count_ = 0, start_ = 0, delay_ = 0, stamp_ms_ = 0;
+};
+
+// A source that reports the tick's stamp it sees, as a stream that samples the clock would.
+class TickStampSource final : public plexus::Stage {
+ public:
+  static plexus::StageContract contract() {
+    return ContractBuilder("tick_stamp_source", StageKind::source)
+        .doc("Emits the tick's stamp in milliseconds, or -1 when the tick has none.")
+        .output<TestValue>("value", "the tick's stamp (ms), -1 without a clock")
+        .build();
+  }
+  void process(plexus::StageContext& ctx) override {
+    const std::optional<double> stamp = ctx.tick_stamp();
+    ctx.output("value", TestValue{stamp ? std::int64_t(*stamp * 1000.0 + 0.5) : -1});
+  }
 };
 
 class Accumulate final : public plexus::Stage {
@@ -327,7 +346,7 @@ class TextSink final : public plexus::Stage {
 
 plexus::PluginManifest manifest() {
   plexus::PluginManifest m("test_stages");
-  m.stage<CounterSource>().stage<Accumulate>().stage<Add>().stage<EveryOther>().stage<FailOn>()
+  m.stage<CounterSource>().stage<TickStampSource>().stage<Accumulate>().stage<Add>().stage<EveryOther>().stage<FailOn>()
       .stage<TextSink>().stage<ThrowsWhenMade>().stage<GridSource>().stage<Flatten>()
       .stage<KeepGrid>().stage<NeedsGrid>().stage<Place>().stage<Band>().stage<MisreadsParam>();
   m.port_type<TestValue>("an integer, for the framework's tests");

@@ -74,6 +74,10 @@ struct PipelineConfig {
   SourceLocation threads_where;
   std::optional<std::int64_t> frames;  // stop after this many frames (`--frames` wins)
   OnError on_error = OnError::stop;
+  // The source whose frame's stamp is every tick's stamp (StageContext::tick_stamp): it runs
+  // before the other sources, which read it. Empty: no clock, tick_stamp() is unset.
+  std::string clock;
+  SourceLocation clock_where;
   std::vector<StageConfig> stages;  // in the order written (bases first)
   int overrides = 0;                // `--set` arguments applied so far
 

@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -57,6 +58,14 @@ class StageContext {
   virtual const std::string& stage_id() const = 0;
   virtual Results& results() = 0;
   virtual void end_of_stream() = 0;        // sources only
+
+  // The tick's stamp (seconds): the stamp the pipeline's `clock:` source set with set_stamp()
+  // this tick. Every other stage sees it (a source that samples its stream at the camera's
+  // frame reads it); nullopt when the pipeline has no clock, and for the clock itself.
+  virtual std::optional<double> tick_stamp() const = 0;
+  // Sources only: the stamp of the frame this tick produced. A source that can be a pipeline's
+  // clock calls it on every frame it produces.
+  virtual void set_stamp(double seconds) = 0;
 
   virtual std::shared_ptr<const void> raw_input(const std::string& port,
                                                 const char* type) const = 0;

@@ -5,9 +5,10 @@
 // with both numbers named. Bump it whenever a public header changes a layout or a virtual
 // interface (Stage, StageContext, PluginManifest, the types/ headers). 2: contracts carry port
 // properties, needs, conditions and checks; Params its declared types; Results a Series.
+// 3: StageContext::tick_stamp and set_stamp (the pipeline's clock).
 #pragma once
 
-#define PLEXUS_ABI_VERSION 2
+#define PLEXUS_ABI_VERSION 3
 
 namespace plexus {
 

@@ -451,6 +451,7 @@ void DepthImages::process(plexus::StageContext& ctx) {
   }
   const Frame& frame = frames_[*index];
   const double stamp = playlist_.on_this_lap(frame.stamp);
+  ctx.set_stamp(stamp);
 
   plexus::DepthImage depth;
   depth.depth = read_depth_file(frame.depth);

@@ -441,6 +441,7 @@ void OpenNI2Source::process(plexus::StageContext& ctx) {
   depth.intrinsics = dev.depth_intrinsics(frame.getWidth(), frame.getHeight());
   const int depth_width = frame.getWidth(), depth_height = frame.getHeight();
   depth.stamp = static_cast<double>(frame.getTimestamp()) * 1e-6;
+  ctx.set_stamp(depth.stamp);
   frame.release();
   ctx.output("depth", std::move(depth));
 

@@ -146,6 +146,7 @@ void PcdSequence::process(plexus::StageContext& ctx) {
   wait_for_rate();
   const std::size_t index = *next;
   const double stamp = stamp_of_frame(index);
+  ctx.set_stamp(stamp);
   ++frames_emitted_;
 
   auto cloud = std::make_shared<plexus::Cloud>();

@@ -65,6 +65,7 @@ class StaticPose final : public plexus::Stage {
   void process(plexus::StageContext& ctx) override {
     plexus::Pose pose = pose_;
     pose.stamp = double(ctx.frame()) * period_;
+    ctx.set_stamp(pose.stamp);
     ctx.output("pose", std::move(pose));
   }
 

@@ -108,6 +108,7 @@ class SyntheticSource final : public Stage {
       return;
     }
     const double t = static_cast<double>(frame) / rate_hz_;
+    ctx.set_stamp(t);
 
     auto pose = std::make_shared<Pose>();
     pose->world_from_sensor = walking_camera_pose(camera_height_, camera_pitch_, walk_speed_ * t);

@@ -14,6 +14,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "plexus/results.hpp"
@@ -53,6 +54,10 @@ class StageHarness {
   }
   Results& results();
   std::int64_t frame() const;  // ticks run so far
+  // What StageContext::tick_stamp() returns from the next run() on (a pipeline's clock).
+  void set_tick_stamp(std::optional<double> seconds);
+  // The stamp a source set with set_stamp() on the last tick; nullopt when it set none.
+  std::optional<double> stamp() const;
 
  private:
   void set_raw_input(const std::string& port, const char* type, std::shared_ptr<const void> v);
