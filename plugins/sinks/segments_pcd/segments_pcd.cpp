@@ -84,4 +84,38 @@ void segment_labels(const plexus::Cloud& cloud, const plexus::Clusters& clusters
 
 
 
+void lift_labels(const plexus::Cloud& cloud, const std::vector<std::uint32_t>& values,
+                 const plexus::IndexMap* index_of, const std::string& who,
+                 std::vector<std::uint32_t>& labels) {
+  const std::size_t n = cloud.size();
+  if (index_of == nullptr) {
+    if (values.size() != n)
+      throw plexus::Error(who + ": the labels hold " + std::to_string(values.size()) +
+                          " values but the cloud has " + std::to_string(n) +
+                          " points; when they label a subset (a region of interest, a "
+                          "voxel grid), connect its index map");
+    labels = values;
+  } else {
+    if (index_of->target.size() != n)
+      throw plexus::Error(who + ": the index map maps " + std::to_string(index_of->target.size()) +
+                          " points, but the cloud has " + std::to_string(n));
+    if (index_of->target_size != values.size())
+      throw plexus::Error(who + ": the index map maps into " +
+                          std::to_string(index_of->target_size) + " points, but the labels hold " +
+                          std::to_string(values.size()));
+    labels.assign(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int32_t v = index_of->target[i];
+      if (v < 0) continue;
+      if (static_cast<std::size_t>(v) >= values.size())
+        throw plexus::Error(who + ": the index map sends point " + std::to_string(i) + " to " +
+                            std::to_string(v) + ", outside its " +
+                            std::to_string(values.size()) + " target points");
+      labels[i] = values[static_cast<std::size_t>(v)];
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (labels[i] != 0 && !finite(cloud.points[i])) labels[i] = 0;
+}
+
 }  // namespace plexus::sinks

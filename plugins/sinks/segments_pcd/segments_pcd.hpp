@@ -33,4 +33,13 @@ namespace plexus::sinks {
 void segment_labels(const plexus::Cloud& cloud, const plexus::Clusters& clusters,
                     const plexus::IndexMap* voxel_of, std::vector<std::uint32_t>& labels);
 
+// Per-point labels of another cloud lifted to the points of `cloud` (the original), into
+// `labels`: without `index_of`, `values` labels `cloud` itself (same size); with it, original
+// point i gets values[index_of->target[i]], 0 where the map says -1 (a point the other cloud
+// does not hold: outside a region of interest, dropped by a voxel grid) and for non-finite
+// points. Throws plexus::Error naming `who` and the sizes that disagree.
+void lift_labels(const plexus::Cloud& cloud, const std::vector<std::uint32_t>& values,
+                 const plexus::IndexMap* index_of, const std::string& who,
+                 std::vector<std::uint32_t>& labels);
+
 }  // namespace plexus::sinks

@@ -9,6 +9,7 @@
 #include "plexus/types/cloud.hpp"
 #include "plexus/types/clusters.hpp"
 #include "plexus/types/index_map.hpp"
+#include "plexus/types/labels.hpp"
 #include "segments_pcd.hpp"
 
 namespace plexus::sinks {
@@ -63,9 +64,55 @@ class SegmentsPcd final : public plexus::Stage {
   plexus::BinaryPcdWriter writer_;
 };
 
+// Per-point labels (self-identification's categories, ground truth) as the same files.
+class LabelsPcd final : public plexus::Stage {
+ public:
+  static plexus::StageContract contract() {
+    using plexus::ParamSpec;
+    return plexus::ContractBuilder("labels_pcd", plexus::StageKind::sink)
+        .doc("Writes each frame's per-point labels as a binary PCD with fields x y z label "
+             "over the original points, in their order (an organized cloud keeps its width "
+             "and height), one file per frame as segments_pcd does: <path>/frame_000000.pcd, "
+             "... each complete or absent. Labels of a subset of the points (skeleton_roi's "
+             "region of interest, a voxel grid's output) are lifted through its index map; "
+             "points outside it, and NaN points, get 0.")
+        .input<plexus::Cloud>("cloud", "the original cloud, organized or not")
+        .input<plexus::Labels>("labels", "one label per point of `cloud`, or of the cloud "
+                                         "`index_map` maps into")
+        .optional_input<plexus::IndexMap>("index_map",
+                                          "original point -> index into the labels (e.g. "
+                                          "skeleton_roi's index_map); -1 for none")
+        .param(ParamSpec::output_path("path", "labels")
+                   .doc("folder the files go into, created when missing"))
+        .build();
+  }
+
+  void configure(const plexus::Params& p) override {
+    folder_ = plexus::create_output_folder(p.path("path"), "path");
+  }
+
+  void process(plexus::StageContext& ctx) override {
+    const auto cloud = ctx.input<plexus::Cloud>("cloud");
+    const auto labels = ctx.input<plexus::Labels>("labels");
+    const auto index_map = ctx.input<plexus::IndexMap>("index_map");
+    plexus::sinks::lift_labels(*cloud, labels->values, index_map.get(), "labels_pcd", labels_);
+    writer_.write(folder_ / plexus::frame_file_name(ctx.frame(), "pcd"), cloud->points, &labels_,
+                  "labels_pcd");
+    ctx.results().count("files");
+  }
+
+  void finish(plexus::Results& results) override { results.set("path", folder_.string()); }
+
+ private:
+  std::filesystem::path folder_;
+  std::vector<std::uint32_t> labels_;  // reused from frame to frame
+  plexus::BinaryPcdWriter writer_;
+};
+
 plexus::PluginManifest manifest() {
   plexus::PluginManifest m("segments_pcd");
   m.stage<SegmentsPcd>();
+  m.stage<LabelsPcd>();
   return m;
 }
 

@@ -94,6 +94,54 @@ TEST(SegmentsPcd, WritesLabelsOverTheOriginalPointsThatPclReads) {
   EXPECT_EQ(frames[0].first->points.height, 3u);
 }
 
+// labels_pcd: the categories of a region of interest over the original points, 0 outside it.
+TEST(LabelsPcd, LiftsTheLabelsOfASubsetThroughItsIndexMap) {
+  const ScratchDir scratch;
+  const fs::path& dir = scratch.path();
+  const auto cloud = organized_cloud();
+  plexus::IndexMap roi;  // points 1, 5 (NaN), 6 and 11 are in the ROI, in that order
+  roi.target.assign(12, -1);
+  roi.target[1] = 0;
+  roi.target[5] = 1;
+  roi.target[6] = 2;
+  roi.target[11] = 3;
+  roi.target_size = 4;
+  plexus::Labels categories;
+  categories.values = {1, 2, 5, 6};
+  StageHarness sink("labels_pcd", "{path: cats}", dir);
+  sink.set_input<plexus::Cloud>("cloud", cloud);
+  sink.set_input("labels", categories);
+  sink.set_input("index_map", roi);
+  sink.run();
+  sink.finish();
+  const auto frames = replay(dir / "cats");
+  ASSERT_EQ(frames.size(), 1u);
+  std::vector<std::uint32_t> expected(12, 0);
+  expected[1] = 1;
+  expected[6] = 5;
+  expected[11] = 6;  // point 5 is NaN: 0
+  EXPECT_EQ(frames[0].second->values, expected);
+
+  // Without the map the labels must cover the cloud.
+  StageHarness direct("labels_pcd", "{path: direct}", dir);
+  direct.set_input<plexus::Cloud>("cloud", cloud);
+  direct.set_input("labels", categories);
+  try {
+    direct.run();
+    ADD_FAILURE() << "4 labels for 12 points were accepted";
+  } catch (const plexus::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("labels_pcd: the labels hold 4 values but the cloud "
+                                         "has 12 points; when they label a subset"),
+              std::string::npos) << e.what();
+  }
+  roi.target[11] = 9;  // beyond the 4 ROI points
+  StageHarness broken("labels_pcd", "{path: broken}", dir);
+  broken.set_input<plexus::Cloud>("cloud", cloud);
+  broken.set_input("labels", categories);
+  broken.set_input("index_map", roi);
+  EXPECT_THROW(broken.run(), plexus::Error);
+}
+
 TEST(SegmentsPcd, LiftsLabelsThroughVoxelOf) {
   const ScratchDir scratch;
   const fs::path& dir = scratch.path();
