@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <sstream>
+#include <type_traits>
 
 #include <nlohmann/json.hpp>
 
@@ -77,7 +78,15 @@ nlohmann::json contract_json(const RegisteredStage& stage) {
                         {"required", p.is_required}};
     if (p.type == ParamType::path) e["role"] = p.path_role == PathRole::input ? "input" : "output";
     if (p.default_value)
-      std::visit([&](const auto& v) { e["default"] = v; }, *p.default_value);
+      std::visit(
+          [&](const auto& v) {
+            if constexpr (std::is_same_v<std::decay_t<decltype(v)>,
+                                         std::shared_ptr<const RawValue>>)
+              e["default"] = format_value(v);  // ParamSpec::yaml has none; kept total
+            else
+              e["default"] = v;
+          },
+          *p.default_value);
     if (!p.unit_symbol.empty()) e["unit"] = p.unit_symbol;
     if (p.min) e["min"] = *p.min;
     if (p.max) e["max"] = *p.max;

@@ -1,6 +1,8 @@
 // Contracts: the ParamSpec factories and the builder's self-check.
 #include "plexus/contract.hpp"
 
+#include "plexus/pipeline_config.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -32,6 +34,7 @@ const char* to_string(ParamType type) {
     case ParamType::path: return "path";
     case ParamType::choice: return "enum";
     case ParamType::numbers: return "list of numbers";
+    case ParamType::yaml: return "YAML value";
   }
   return "?";
 }
@@ -54,6 +57,8 @@ std::string format_value(const ParamValue& v) {
   if (const auto* i = std::get_if<std::int64_t>(&v)) return std::to_string(*i);
   if (const auto* d = std::get_if<double>(&v)) return format_number(*d);
   if (const auto* s = std::get_if<std::string>(&v)) return *s;
+  if (const auto* node = std::get_if<std::shared_ptr<const RawValue>>(&v))
+    return *node ? (*node)->yaml() : "null";
   const auto& l = std::get<std::vector<double>>(v);
   std::string out = "[";
   for (std::size_t i = 0; i < l.size(); ++i) out += (i ? ", " : "") + format_number(l[i]);
@@ -152,6 +157,9 @@ ParamSpec ParamSpec::numbers(std::string name, std::vector<double> v) {
 }
 ParamSpec ParamSpec::numbers(std::string name) {
   return make(std::move(name), ParamType::numbers, std::nullopt);
+}
+ParamSpec ParamSpec::yaml(std::string name) {
+  return make(std::move(name), ParamType::yaml, std::nullopt);
 }
 
 namespace {

@@ -311,6 +311,8 @@ Executor::Executor(const ValidatedPipeline& pipeline, const PluginRegistry& regi
       m.instances.push_back(registry.create(*s.type));
       m.instances.back()->configure(s.params);
       m.finished[i] = false;
+    } catch (const ParamValueError& e) {
+      d.error(e.where(), who + ": parameter '" + e.param() + "': " + e.what());
     } catch (const ParamError& e) {
       auto it = config.params.find(e.param());
       d.error(it != config.params.end() ? it->second.value.where : config.where,

@@ -46,8 +46,15 @@ const std::vector<double>& Params::numbers(const std::string& n) const {
   return get<std::vector<double>>(n, ParamType::numbers);
 }
 
+const RawValue& Params::yaml(const std::string& n) const {
+  return *get<std::shared_ptr<const RawValue>>(n, ParamType::yaml);
+}
+
 void ParamProblems::add(std::string param, std::string message) {
-  items_.push_back({std::move(param), std::move(message)});
+  items_.push_back({std::move(param), std::move(message), std::nullopt});
+}
+void ParamProblems::add(std::string param, SourceLocation where, std::string message) {
+  items_.push_back({std::move(param), std::move(message), std::move(where)});
 }
 
 }  // namespace plexus

@@ -228,6 +228,8 @@ struct ParamChecker {
         if (!good) return std::nullopt;
         return out;
       }
+      case ParamType::yaml:
+        return std::make_shared<const RawValue>(v);
     }
     return std::nullopt;
   }
@@ -263,6 +265,10 @@ void run_param_checks(const StageContract& contract, const Params& params,
   ParamProblems problems;
   for (const auto& check : contract.checks) check(params, problems);
   for (const auto& p : problems.items()) {
+    if (p.where) {
+      d.error(*p.where, who + ": parameter '" + p.param + "': " + p.message);
+      continue;
+    }
     auto it = settings.find(p.param);
     const bool set = it != settings.end();
     std::string value;

@@ -185,6 +185,27 @@ TEST(Executor, AParamErrorFromConfigureIsLocatedAtTheParameter) {
   }
 }
 
+TEST(Executor, AProblemInsideAYamlParameterFromConfigureIsLocatedThere) {
+  TempDir dir;
+  const auto p = build(
+      "pipeline: t\nstages:\n"
+      "  src: { use: counter_source }\n"
+      "  f:\n"
+      "    use: weighted_sum\n"
+      "    inputs: { value: src.value }\n"
+      "    params: { weights: [{w: 1}, {w: -2}] }\n",
+      dir.path());
+  try {
+    Executor e(p, test_registry());
+    FAIL() << "configure should have failed";
+  } catch (const PipelineError& e) {
+    ASSERT_EQ(e.diagnostics().items().size(), 1u);
+    EXPECT_EQ(e.diagnostics().items()[0].str(),
+              "t.yaml:7:37: error: stage 'f' (weighted_sum): parameter 'weights': a weight must "
+              "not be negative");
+  }
+}
+
 TEST(Executor, AParameterReadAsTheWrongTypeIsAPluginBugNotAPipelineLine) {
   TempDir dir;
   const auto p = build(

@@ -383,5 +383,40 @@ TEST(ValidationPaths, InputPathsMustBeWhatTheyClaimAndNeverAFifoOrADevice) {
   EXPECT_NE(with(".").find("is a folder; a file is expected"), std::string::npos);
 }
 
+// A yaml parameter keeps its nested value with every part's place; the contract's check
+// reports a problem inside it at that part, not at the parameter.
+TEST(ValidationYaml, ANestedValueIsKeptAndItsProblemsAreLocatedInside) {
+  auto good = check(std::string(kHeader) +
+                    "  src: { use: counter_source }\n"
+                    "  f:\n"
+                    "    use: weighted_sum\n"
+                    "    inputs: { value: src.value }\n"
+                    "    params:\n"
+                    "      weights:\n"
+                    "        - {w: 2}\n"
+                    "        - {w: 0.5}\n");
+  ASSERT_TRUE(good.diagnostics.ok()) << good.diagnostics.text();
+  const RawValue& weights = good.pipeline.stages[1].params.yaml("weights");
+  ASSERT_EQ(weights.items.size(), 2u);
+  EXPECT_EQ(weights.items[1].entries[0].second.scalar, "0.5");
+  EXPECT_EQ(weights.items[1].where.line, 10);
+  EXPECT_NE(good.pipeline.resolved_yaml().find("weights: [{w: 2}, {w: 0.5}]"), std::string::npos)
+      << good.pipeline.resolved_yaml();
+
+  auto bad = check(std::string(kHeader) +
+                   "  src: { use: counter_source }\n"
+                   "  f:\n"
+                   "    use: weighted_sum\n"
+                   "    inputs: { value: src.value }\n"
+                   "    params:\n"
+                   "      weights:\n"
+                   "        - {w: 2}\n"
+                   "        - [0.5]\n");
+  ASSERT_EQ(bad.diagnostics.items().size(), 1u) << bad.diagnostics.text();
+  EXPECT_EQ(bad.diagnostics.items()[0].str(),
+            "p.yaml:10:11: error: stage 'f' (weighted_sum): parameter 'weights': each item must be "
+            "a mapping {w: number}, not a list");
+}
+
 }  // namespace
 }  // namespace plexus

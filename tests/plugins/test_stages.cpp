@@ -294,6 +294,52 @@ class MisreadsParam final : public plexus::Stage {
   void process(plexus::StageContext&) override {}
 };
 
+// Multiplies values by the sum of `weights`, a yaml parameter: a list of mappings {w: number}.
+// Its check refuses an item that is not such a mapping, at the item; configure() refuses a
+// negative weight at the weight (a rule validation does not know, as a missing file is).
+class WeightedSum final : public plexus::Stage {
+ public:
+  static plexus::StageContract contract() {
+    return ContractBuilder("weighted_sum", StageKind::filter)
+        .doc("Multiplies each value by the sum of its weights.")
+        .input<TestValue>("value", "a number")
+        .output<TestValue>("value", "the number times the sum of the weights")
+        .param(ParamSpec::yaml("weights").required().doc("a list of {w: number}"))
+        .check(plexus::check_by_throwing([](const plexus::Params& p) { read(p); }))
+        .build();
+  }
+  static std::vector<std::pair<double, plexus::SourceLocation>> read(const plexus::Params& p) {
+    using Kind = plexus::RawValue::Kind;
+    const plexus::RawValue& list = p.yaml("weights");
+    if (list.kind != Kind::sequence)
+      throw plexus::ParamValueError("weights", list.where, "must be a list of {w: number}");
+    std::vector<std::pair<double, plexus::SourceLocation>> out;
+    for (const auto& item : list.items) {
+      if (item.kind != Kind::mapping || item.entries.size() != 1 ||
+          item.entries[0].first.scalar != "w")
+        throw plexus::ParamValueError("weights", item.where,
+                                      "each item must be a mapping {w: number}, not " +
+                                          item.describe());
+      const plexus::RawValue& w = item.entries[0].second;
+      out.emplace_back(std::stod(w.scalar), w.where);
+    }
+    return out;
+  }
+  void configure(const plexus::Params& p) override {
+    sum_ = 0;
+    for (const auto& [w, where] : read(p)) {
+      if (w < 0) throw plexus::ParamValueError("weights", where, "a weight must not be negative");
+      sum_ += w;
+    }
+  }
+  void process(plexus::StageContext& ctx) override {
+    ctx.output("value", TestValue{std::int64_t(double(ctx.input<TestValue>("value")->value) * sum_)});
+  }
+
+ private:
+  double sum_ = 0;
+};
+
 class TextSink final : public plexus::Stage {
  public:
   static plexus::StageContract contract() {
@@ -329,7 +375,8 @@ plexus::PluginManifest manifest() {
   plexus::PluginManifest m("test_stages");
   m.stage<CounterSource>().stage<Accumulate>().stage<Add>().stage<EveryOther>().stage<FailOn>()
       .stage<TextSink>().stage<ThrowsWhenMade>().stage<GridSource>().stage<Flatten>()
-      .stage<KeepGrid>().stage<NeedsGrid>().stage<Place>().stage<Band>().stage<MisreadsParam>();
+      .stage<KeepGrid>().stage<NeedsGrid>().stage<Place>().stage<Band>().stage<MisreadsParam>()
+      .stage<WeightedSum>();
   m.port_type<TestValue>("an integer, for the framework's tests");
   return m;
 }

@@ -27,6 +27,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <variant>
@@ -39,11 +40,14 @@ namespace plexus {
 
 class Params;
 class ParamProblems;
+struct RawValue;  // plexus/pipeline_config.hpp
 
 enum class StageKind { source, filter, segmenter, approximator, tracker, sink, planner };
 const char* to_string(StageKind kind);
 
-enum class ParamType { boolean, integer, real, string, path, choice, numbers };
+// `yaml`: a nested value (lists of mappings, say) kept as written, each part with its
+// FILE:LINE:COL, for the stage to read itself (Params::yaml); see ParamValueError.
+enum class ParamType { boolean, integer, real, string, path, choice, numbers, yaml };
 const char* to_string(ParamType type);
 
 // The shortest text that reads back as `value`, integers without exponent ("10000", "0.01").
@@ -60,8 +64,10 @@ enum class PathKind {
   glob,    // a folder, a file, or a glob on the file name in an existing folder (data/*.pcd)
 };
 
-// A parameter's value once validated. Paths are stored as absolute path strings.
-using ParamValue = std::variant<bool, std::int64_t, double, std::string, std::vector<double>>;
+// A parameter's value once validated. Paths are stored as absolute path strings; a yaml
+// parameter's value is the node as written.
+using ParamValue = std::variant<bool, std::int64_t, double, std::string, std::vector<double>,
+                                std::shared_ptr<const RawValue>>;
 
 struct ParamSpec {
   std::string name;
@@ -89,6 +95,8 @@ struct ParamSpec {
                           std::vector<std::string> choices);
   static ParamSpec numbers(std::string name, std::vector<double> default_value);
   static ParamSpec numbers(std::string name);
+  // A nested YAML value the stage reads itself; it has no default (optional or required).
+  static ParamSpec yaml(std::string name);
 
   ParamSpec& unit(std::string symbol) { unit_symbol = std::move(symbol); return *this; }
   ParamSpec& range(double lo, double hi) { min = lo; max = hi; return *this; }

@@ -3,6 +3,7 @@
 //   void configure(const plexus::Params& p) override {
 //     leaf_ = p.real("leaf");                 // metres, already range-checked
 //     if (p.has("poses")) poses_ = p.path("poses");
+//     for (const plexus::RawValue& chain : p.yaml("chains").items) read_chain(chain);
 //   }
 //
 // Every value has been checked against the contract before configure() runs, so the
@@ -15,11 +16,14 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "plexus/contract.hpp"
+#include "plexus/diagnostics.hpp"
 #include "plexus/error.hpp"
+#include "plexus/pipeline_config.hpp"
 
 namespace plexus {
 
@@ -37,6 +41,8 @@ class Params {
   const std::string& string(const std::string& name) const;  // string and choice parameters
   std::filesystem::path path(const std::string& name) const; // absolute
   const std::vector<double>& numbers(const std::string& name) const;
+  // A yaml parameter's node as written, every part with its place (RawValue::where).
+  const RawValue& yaml(const std::string& name) const;
 
   const std::map<std::string, ParamValue>& values() const { return values_; }
 
@@ -47,6 +53,21 @@ class Params {
   std::string stage_type_;
   std::map<std::string, ParamValue> values_;
   std::map<std::string, ParamType> declared_;
+};
+
+// A ParamError at a place inside a yaml parameter's value (a list's third row, a misspelt
+// key): validation and configure() report it at `where`, not at the parameter as a whole.
+//
+//   if (row.kind != plexus::RawValue::Kind::mapping)
+//     throw plexus::ParamValueError("chains", row.where, "a row is a mapping {d, a, alpha, theta_offset}");
+class ParamValueError : public ParamError {
+ public:
+  ParamValueError(std::string param, SourceLocation where, const std::string& message)
+      : ParamError(std::move(param), message), where_(std::move(where)) {}
+  const SourceLocation& where() const { return where_; }
+
+ private:
+  SourceLocation where_;
 };
 
 // What a contract's check() reports: one problem per contradiction, each naming the parameter
@@ -61,8 +82,10 @@ class ParamProblems {
   struct Problem {
     std::string param;
     std::string message;
+    std::optional<SourceLocation> where;  // inside a yaml value; else at the parameter
   };
   void add(std::string param, std::string message);
+  void add(std::string param, SourceLocation where, std::string message);
   const std::vector<Problem>& items() const { return items_; }
 
  private:
@@ -79,6 +102,8 @@ ParamCheck check_by_throwing(Read read) {
   return [read](const Params& params, ParamProblems& problems) {
     try {
       read(params);
+    } catch (const ParamValueError& e) {
+      problems.add(e.param(), e.where(), e.what());
     } catch (const ParamError& e) {
       problems.add(e.param(), e.what());
     }
