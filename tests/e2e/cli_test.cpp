@@ -275,7 +275,7 @@ TEST_F(CliTest, PluginsListsLibrariesAndWarnsAboutFailures) {
   ASSERT_NE(test_stages, nullptr) << r.out;
   EXPECT_EQ((*test_stages)["version"], plexus::project_version());
   EXPECT_EQ((*test_stages)["port_types"][0], "TestValue");
-  EXPECT_EQ((*test_stages)["stages"].size(), 15u);
+  EXPECT_EQ((*test_stages)["stages"].size(), 16u);
   EXPECT_EQ(j["failures"].size(), 4u);
   EXPECT_NE(r.err.find("warning: "), std::string::npos);
   EXPECT_NE(r.err.find("refused: stage type 'accumulate' is already provided by"),
