@@ -3,7 +3,6 @@
 // source: no sensor, nothing to download.
 #include <cmath>
 #include <memory>
-#include <sstream>
 #include <string>
 
 #include "plexus/error.hpp"
@@ -12,6 +11,7 @@
 #include "plexus/types/cloud.hpp"
 #include "plexus/types/labels.hpp"
 #include "plexus/types/pose.hpp"
+#include "depth_camera_params.hpp"
 #include "scene.hpp"
 #include "scene_objects.hpp"
 
@@ -21,21 +21,11 @@ namespace {
 constexpr const char* kCameraFrame = "camera";
 constexpr double kPi = 3.14159265358979323846;
 
-// A principal point off the image is accepted by the contract's types but makes no camera.
-void require_inside_image(const char* param, double value, int pixels) {
-  if (value >= 0.0 && value <= pixels - 1.0) return;
-  std::ostringstream message;
-  message << "principal point " << param << " = " << value
-          << " px lies outside the image (0 to " << pixels - 1 << " px)";
-  throw ParamError(param, message.str());
-}
-
 class SyntheticSource final : public Stage {
  public:
   static StageContract contract() {
-    const PinholeCamera camera;
-    const DepthModel depth;
-    return ContractBuilder("synthetic", StageKind::source)
+    ContractBuilder builder("synthetic", StageKind::source);
+    builder
         .doc("A pinhole depth camera walking forward through a ray-cast scene (preset "
              "lola_walk: floor, boxes, cylinders, spheres, one object crossing the path), with "
              "Kinect-like noise (sigma = k z^2) and 1 mm depth steps. Deterministic for a seed. "
@@ -58,19 +48,8 @@ class SyntheticSource final : public Stage {
         .param(ParamSpec::real("rate_hz", 30.0).unit("Hz").at_least(1e-3)
                    .doc("frame rate: frame f is stamped f / rate_hz (the source does not sleep)"))
         .param(ParamSpec::integer("seed", 0).at_least(0)
-                   .doc("noise seed: the same seed gives byte-identical frames"))
-        .param(ParamSpec::integer("width", camera.width).range(1, 8192).unit("px"))
-        .param(ParamSpec::integer("height", camera.height).range(1, 8192).unit("px"))
-        .param(ParamSpec::real("fx", camera.fx).unit("px").at_least(1e-3).doc("focal length"))
-        .param(ParamSpec::real("fy", camera.fy).unit("px").at_least(1e-3).doc("focal length"))
-        .param(ParamSpec::real("cx").unit("px").doc("principal point; default (width - 1) / 2"))
-        .param(ParamSpec::real("cy").unit("px").doc("principal point; default (height - 1) / 2"))
-        .param(ParamSpec::real("noise", depth.noise_k).unit("1/m").range(0.0, 1.0)
-                   .doc("k in the depth noise sigma = k z^2; 0 = exact depth"))
-        .param(ParamSpec::real("depth_resolution", depth.resolution).unit("m").range(0.0, 1.0)
-                   .doc("z is rounded to multiples of this; 0 = no rounding"))
-        .param(ParamSpec::real("max_range", depth.max_range).unit("m").at_least(1e-3)
-                   .doc("hits deeper than this are NaN"))
+                   .doc("noise seed: the same seed gives byte-identical frames"));
+    return add_depth_camera_params(builder)
         .param(ParamSpec::real("camera_height", 1.75).unit("m").at_least(1e-3)
                    .doc("height of the camera above the floor"))
         .param(ParamSpec::real("camera_pitch", 40.0).unit("deg").range(-90.0, 90.0)
@@ -87,10 +66,7 @@ class SyntheticSource final : public Stage {
   void configure(const Params& p) override {
     const PinholeCamera camera = camera_of(p);
 
-    depth_.noise_k = p.real("noise");
-    depth_.resolution = p.real("depth_resolution");
-    depth_.max_range = p.real("max_range");
-    depth_.seed = static_cast<std::uint64_t>(p.integer("seed"));
+    depth_ = depth_model_of(p);
     frames_ = p.integer("frames");
     rate_hz_ = p.real("rate_hz");
     camera_height_ = p.real("camera_height");
@@ -135,19 +111,6 @@ class SyntheticSource final : public Stage {
   }
 
  private:
-  static PinholeCamera camera_of(const Params& p) {
-    PinholeCamera camera;
-    camera.width = static_cast<int>(p.integer("width"));
-    camera.height = static_cast<int>(p.integer("height"));
-    camera.fx = p.real("fx");
-    camera.fy = p.real("fy");
-    camera.cx = p.has("cx") ? p.real("cx") : (camera.width - 1) / 2.0;
-    camera.cy = p.has("cy") ? p.real("cy") : (camera.height - 1) / 2.0;
-    require_inside_image("cx", camera.cx, camera.width);
-    require_inside_image("cy", camera.cy, camera.height);
-    return camera;
-  }
-
   Scene scene_;
   DepthModel depth_;
   std::unique_ptr<RayCaster> caster_;
