@@ -118,6 +118,7 @@ class BaxterSceneSource final : public Stage {
       return;
     }
     const double t = static_cast<double>(frame) / rate_hz_;
+    ctx.set_stamp(t);
 
     auto joints = std::make_shared<JointState>(scene_->joints_at(t));
     scene_->primitives_at(t, *joints, shapes_);
