@@ -16,51 +16,60 @@ namespace plexus::sinks {
 
 namespace {
 
-class LineBuilder {
- public:
-  explicit LineBuilder(std::int64_t frame) : frame_(frame) {}
-
-  void raw(const char* text) { line_ += text; }
-  void integer(std::int64_t v) {
-    char buf[24];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
-    line_.append(buf, r.ptr);
-  }
-  // `what` names the value for the error message, e.g. "obstacle 7: centroid".
-  void number(double v, const std::string& what) {
-    if (!std::isfinite(v))
-      throw Error("obstacle_jsonl: frame " + std::to_string(frame_) + ", " + what + " is " +
-                  (std::isnan(v) ? "NaN" : "infinite") +
-                  " — JSON has no such number; nothing was written for this frame");
-    char buf[32];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest round-trip form
-    line_.append(buf, r.ptr);
-  }
-  void vector(const Eigen::Vector3d& v, const std::string& what) {
-    line_ += '[';
-    number(v.x(), what);
-    line_ += ',';
-    number(v.y(), what);
-    line_ += ',';
-    number(v.z(), what);
-    line_ += ']';
-  }
-  std::string take() { return std::move(line_); }
-
- private:
-  std::int64_t frame_;
-  std::string line_;
-};
-
 std::string io_error(const char* what, const std::filesystem::path& path, int err) {
-  return std::string("obstacle_jsonl: cannot ") + what + " '" + path.string() +
+  return std::string("cannot ") + what + " '" + path.string() +
          "': " + std::strerror(err);
+}
+
+template <class Vector>
+void write_vector(JsonLineBuilder& b, const Vector& v, const std::string& what) {
+  b.raw("[");
+  b.number(v.x(), what);
+  b.raw(",");
+  b.number(v.y(), what);
+  b.raw(",");
+  b.number(v.z(), what);
+  b.raw("]");
 }
 
 }  // namespace
 
+void JsonLineBuilder::refuse(double v, const std::string& what) const {
+  throw Error(sink_ + ": frame " + std::to_string(frame_) + ", " + what + " is " +
+              (std::isnan(v) ? "NaN" : "infinite") +
+              " — JSON has no such number; nothing was written for this frame");
+}
+
+void JsonLineBuilder::integer(std::int64_t v) {
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  line_.append(buf, r.ptr);
+}
+
+void JsonLineBuilder::number(double v, const std::string& what) {
+  if (!std::isfinite(v)) refuse(v, what);
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest round-trip form
+  line_.append(buf, r.ptr);
+}
+
+void JsonLineBuilder::number(float v, const std::string& what) {
+  if (!std::isfinite(v)) refuse(v, what);
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest round-trip form
+  line_.append(buf, r.ptr);
+}
+
+void JsonLineBuilder::vector(const Eigen::Vector3d& v, const std::string& what) {
+  write_vector(*this, v, what);
+}
+
+void JsonLineBuilder::vector(const Eigen::Vector3f& v, const std::string& what) {
+  write_vector(*this, v, what);
+}
+
 std::string obstacles_json_line(std::int64_t frame, const Obstacles& obstacles) {
-  LineBuilder b(frame);
+  JsonLineBuilder b("obstacle_jsonl", frame);
   b.raw("{\"frame\": ");
   b.integer(frame);
   b.raw(", \"stamp\": ");
@@ -113,7 +122,7 @@ JsonlFile::JsonlFile(std::filesystem::path path) : path_(std::move(path)) {
   std::error_code ec;
   if (path_.has_parent_path()) std::filesystem::create_directories(path_.parent_path(), ec);
   if (ec)
-    throw Error("obstacle_jsonl: cannot create the folder '" + path_.parent_path().string() +
+    throw Error("cannot create the folder '" + path_.parent_path().string() +
                 "': " + ec.message());
   do {
     fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
@@ -126,7 +135,7 @@ JsonlFile::~JsonlFile() {
 }
 
 void JsonlFile::append(const std::string& line) {
-  if (fd_ < 0) throw Error("obstacle_jsonl: '" + path_.string() + "' is already closed");
+  if (fd_ < 0) throw Error("'" + path_.string() + "' is already closed");
   std::size_t done = 0;
   while (done < line.size()) {
     const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);

@@ -15,10 +15,37 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
+
+#include <Eigen/Core>
 
 #include "plexus/types/obstacles.hpp"
 
 namespace plexus::sinks {
+
+// One JSON line built piece by piece (collision_jsonl builds its lines with it too). Numbers
+// go in shortest round-trip form (floats as floats: 0.3f is 0.3); a NaN or infinite number
+// throws plexus::Error naming the sink, the frame and `what` — JSON has no such number.
+class JsonLineBuilder {
+ public:
+  JsonLineBuilder(std::string sink, std::int64_t frame)
+      : sink_(std::move(sink)), frame_(frame) {}
+
+  void raw(std::string_view text) { line_ += text; }
+  void integer(std::int64_t v);
+  void number(double v, const std::string& what);
+  void number(float v, const std::string& what);
+  void vector(const Eigen::Vector3d& v, const std::string& what);  // [x,y,z]
+  void vector(const Eigen::Vector3f& v, const std::string& what);
+  std::string take() { return std::move(line_); }
+
+ private:
+  void refuse(double v, const std::string& what) const;
+
+  std::string sink_;
+  std::int64_t frame_;
+  std::string line_;
+};
 
 // The JSON line (ending in '\n') for one frame. Throws plexus::Error naming the frame, the
 // obstacle and the field when a value is NaN or infinite: JSON has no representation for them.
