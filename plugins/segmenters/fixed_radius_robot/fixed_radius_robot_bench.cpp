@@ -6,25 +6,14 @@
 
 #include <random>
 
+#include "../common/test_arms.hpp"
 #include "fixed_radius_robot.hpp"
 
 namespace plexus::segmenters {
 namespace {
 
 void BM_FixedRadiusRobot(benchmark::State& state) {
-  plexus::Skeleton skeleton;
-  for (const float y : {0.3f, -0.3f}) {
-    plexus::SkeletonChain c;
-    c.name = y > 0 ? "left" : "right";
-    c.joints = {{0, y, 1.5f}, {1.0f, y, 1.5f}};
-    c.link_movable = {1};
-    for (int k = 0; k < 50; ++k) {
-      c.points.push_back({0.02f * static_cast<float>(k), y, 1.5f});
-      c.point_link.push_back(0);
-    }
-    c.end_effector = c.points.back();
-    skeleton.chains.push_back(c);
-  }
+  const plexus::Skeleton skeleton = straight_arms(0.3f, 1.5f, 50, 0.02f, false);
   std::mt19937 rng(1);
   std::uniform_real_distribution<float> u(-0.4f, 0.4f);
   pcl::PointCloud<pcl::PointXYZ> cloud;

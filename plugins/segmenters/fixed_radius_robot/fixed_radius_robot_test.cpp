@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/test_arms.hpp"
 #include "plexus/error.hpp"
 
 namespace plexus::segmenters {
@@ -16,22 +17,7 @@ namespace cat = plexus::robot_category;
 
 // Arms along +x at y = ±0.2, z = 1: x_0 on a fixed link, x_1..x_5 (0.1 m apart) on a movable
 // one; X_n = x_5 = (0.5, ±0.2, 1).
-Skeleton two_arms() {
-  Skeleton s;
-  for (const float y : {0.2f, -0.2f}) {
-    SkeletonChain c;
-    c.name = y > 0 ? "left" : "right";
-    c.joints = {{0, y, 1}, {0.1f, y, 1}, {0.5f, y, 1}};
-    c.link_movable = {0, 1};
-    for (int k = 0; k <= 5; ++k) {
-      c.points.push_back({0.1f * static_cast<float>(k), y, 1});
-      c.point_link.push_back(k == 0 ? 0u : 1u);
-    }
-    c.end_effector = c.points.back();
-    s.chains.push_back(c);
-  }
-  return s;
-}
+Skeleton two_arms() { return straight_arms(0.2f, 1.0f, 6, 0.1f, true); }
 
 std::vector<std::uint32_t> segment(const std::vector<Vector3f>& points,
                                    const std::vector<float>& distance, FixedRadiusParams params) {

@@ -6,27 +6,11 @@
 
 #include <random>
 
+#include "../common/test_arms.hpp"
 #include "self_identification.hpp"
 
 namespace plexus::segmenters {
 namespace {
-
-plexus::Skeleton arms() {
-  plexus::Skeleton s;
-  for (const float y : {0.3f, -0.3f}) {
-    plexus::SkeletonChain c;
-    c.name = y > 0 ? "left" : "right";
-    c.joints = {{0, y, 1.5f}, {1.0f, y, 1.5f}};
-    c.link_movable = {1};
-    for (int k = 0; k < 50; ++k) {
-      c.points.push_back({0.02f * static_cast<float>(k), y, 1.5f});
-      c.point_link.push_back(0);
-    }
-    c.end_effector = c.points.back();
-    s.chains.push_back(c);
-  }
-  return s;
-}
 
 void BM_SelfIdentification(benchmark::State& state) {
   const std::size_t points = 40000, superpixels = 30;
@@ -40,7 +24,7 @@ void BM_SelfIdentification(benchmark::State& state) {
     distance.push_back(0.06f + 0.3f * (u(rng) + 0.4f));  // never robot: every test runs
     clusters[i % superpixels].push_back(static_cast<int>(i));
   }
-  const plexus::Skeleton skeleton = arms();
+  const plexus::Skeleton skeleton = straight_arms(0.3f, 1.5f, 50, 0.02f, false);
   SelfIdentification selfid(SelfIdentificationParams{});
   std::vector<std::uint32_t> categories;
   for (auto _ : state) {

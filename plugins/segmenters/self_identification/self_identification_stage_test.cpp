@@ -3,6 +3,7 @@
 // from different clouds or frames.
 #include <memory>
 
+#include "../common/test_arms.hpp"
 #include "plexus/error.hpp"
 #include "plexus/testing/gtest.hpp"
 #include "plexus/types/cloud.hpp"
@@ -20,20 +21,8 @@ namespace cat = plexus::robot_category;
 
 // Two one-link movable arms along +x at y = ±0.2 m, z = 1; end-effectors at x = 0.5.
 plexus::Skeleton skeleton() {
-  plexus::Skeleton s;
+  plexus::Skeleton s = straight_arms(0.2f, 1.0f, 6, 0.1f, false);
   s.frame_id = "camera";
-  for (const float y : {0.2f, -0.2f}) {
-    plexus::SkeletonChain c;
-    c.name = y > 0 ? "left" : "right";
-    c.joints = {{0, y, 1}, {0.5f, y, 1}};
-    c.link_movable = {1};
-    for (int k = 0; k <= 5; ++k) {
-      c.points.push_back({0.1f * static_cast<float>(k), y, 1});
-      c.point_link.push_back(0);
-    }
-    c.end_effector = c.points.back();
-    s.chains.push_back(c);
-  }
   return s;
 }
 

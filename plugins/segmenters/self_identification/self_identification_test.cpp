@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/test_arms.hpp"
 #include "plexus/error.hpp"
 
 namespace plexus::segmenters {
@@ -12,28 +13,9 @@ namespace {
 using Eigen::Vector3f;
 namespace cat = plexus::robot_category;
 
-// A straight arm along +x from `base`, in steps of 0.1 m: link 0 (base -> base + step) is
-// fixed, link 1 (the rest) movable; x_0 on link 0, x_1..x_5 on link 1; X_n the last x_k.
-SkeletonChain arm(const std::string& name, const Vector3f& base) {
-  const Vector3f step(0.1f, 0.0f, 0.0f);
-  SkeletonChain c;
-  c.name = name;
-  c.joints = {base, base + step, base + 5 * step};
-  c.link_movable = {0, 1};
-  for (int k = 0; k <= 5; ++k) {
-    c.points.push_back(base + static_cast<float>(k) * step);
-    c.point_link.push_back(k == 0 ? 0u : 1u);
-  }
-  c.end_effector = c.points.back();
-  return c;
-}
-
-// Arms 0.4 m apart at y = ±0.2, z = 1; end-effectors at (0.5, ±0.2, 1).
-Skeleton two_arms() {
-  Skeleton s;
-  s.chains = {arm("left", {0, 0.2f, 1}), arm("right", {0, -0.2f, 1})};
-  return s;
-}
+// Arms 0.4 m apart at y = ±0.2, z = 1: x_0 on a fixed link, x_1..x_5 (0.1 m apart) on a
+// movable one; end-effectors X_n = x_5 = (0.5, ±0.2, 1).
+Skeleton two_arms() { return straight_arms(0.2f, 1.0f, 6, 0.1f, true); }
 
 struct Scene {
   pcl::PointCloud<pcl::PointXYZ> cloud;
