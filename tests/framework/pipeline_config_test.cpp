@@ -90,7 +90,7 @@ TEST(PipelineConfig, UnknownKeysAreErrorsWithSuggestions) {
   ASSERT_EQ(d.items().size(), 2u) << d.text();
   EXPECT_EQ(d.items()[0].str(),
             "p.yaml:2:1: error: unknown key 'stagse' (did you mean 'stages'?); a pipeline file "
-            "has pipeline, doc, extends, threads, frames, on_error, stages");
+            "has pipeline, doc, extends, threads, frames, on_error, clock, stages");
   EXPECT_EQ(d.items()[1].where.line, 6);
   EXPECT_EQ(d.items()[1].where.column, 5);
   EXPECT_NE(d.items()[1].message.find("did you mean 'params'?"), std::string::npos);

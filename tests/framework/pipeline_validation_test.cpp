@@ -200,7 +200,8 @@ TEST(Validation, ResolvedYamlHoldsEveryParameterAndReadsBack) {
                  "  off: { use: accumulate, enabled: false }\n");
   ASSERT_TRUE(c.diagnostics.ok()) << c.diagnostics.text();
   const std::string yaml = c.pipeline.resolved_yaml();
-  EXPECT_NE(yaml.find("      count: 3\n      delay_ms: 0\n      start: 0\n"), std::string::npos)
+  EXPECT_NE(yaml.find("      count: 3\n      delay_ms: 0\n      stamp_ms: 0\n      start: 0\n"),
+            std::string::npos)
       << yaml;
   EXPECT_NE(yaml.find("      path: \"/out/run/values.txt\""), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("  off:\n    use: accumulate\n    enabled: false\n"), std::string::npos);
@@ -322,7 +323,7 @@ TEST(ValidationMessages, AnUnknownParameterWithoutACloseMatchListsTheParameters)
   ASSERT_EQ(c.diagnostics.items().size(), 1u) << c.diagnostics.text();
   EXPECT_EQ(c.diagnostics.items()[0].message,
             "stage 'src' (counter_source): unknown parameter 'leaf_size'; its parameters are "
-            "count, start, delay_ms");
+            "count, start, delay_ms, stamp_ms");
 }
 
 TEST(ValidationMessages, AnUnknownStageTypeNamesTheSearchPathAndTheLibraryNames) {
