@@ -352,7 +352,9 @@ TEST_F(CliTest, CompareScoresAndTimesEachBranch) {
   auto no_eval = plexus_t({"compare", kFourBranches.string(), "--out", (dir_ / "x").string(),
                            "--quiet"});
   EXPECT_EQ(no_eval.exit_code, 1);
-  EXPECT_NE(no_eval.err.find("the pipeline has no segmentation_eval stage"), std::string::npos)
+  EXPECT_NE(no_eval.err.find("the pipeline has no segmentation_eval or self_identification_eval "
+                             "stage"),
+            std::string::npos)
       << no_eval.err;
 }
 
