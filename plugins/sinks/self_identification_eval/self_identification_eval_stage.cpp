@@ -32,8 +32,8 @@ class SelfIdentificationEval final : public plexus::Stage {
              "labelled robot-or-not as the truth says), obstacle_recall (ROI points of obstacle "
              "objects labelled neither robot nor operated object), distance_error (|reported − "
              "true| clearance, m, per arm when both exist) and detection (the share of arms "
-             "detected correctly: clearances within `tolerance`, or no obstacle within d_obs on "
-             "either side). At the end: detection_accuracy (over every arm-frame scored), "
+             "detected correctly: clearances within `tolerance`, or no obstacle within `range` "
+             "on either side). At the end: detection_accuracy (over every arm-frame scored), "
              "pooled robot_accuracy and obstacle_recall, distance_error_median and "
              "frames_scored.")
         .input<plexus::Labels>("categories", "robot_category values of the ROI points")
@@ -51,17 +51,19 @@ class SelfIdentificationEval final : public plexus::Stage {
                    .unit("m")
                    .range(0.0, 1.0)
                    .doc("a reported clearance within this of the truth is a correct detection"))
-        .param(ParamSpec::real("d_obs", 0.3)
+        .param(ParamSpec::real("range", 0.2)
                    .unit("m")
                    .range(0.0, 10.0)
-                   .doc("obstacles farther than this count as none, on both sides (eq. 12)"))
+                   .doc("obstacles whose clearance is farther than this count as none, on both "
+                        "sides: 0.2 m is what eq. 12 (superpixel means within d_obs = 0.3 m of "
+                        "the skeleton's x_k) is sure to see next to links up to 0.09 m thick"))
         .build();
   }
 
   void configure(const plexus::Params& p) override {
     warmup_ = p.integer("warmup");
     rule_.tolerance = p.real("tolerance");
-    rule_.d_obs = p.real("d_obs");
+    rule_.range = p.real("range");
   }
 
   void process(plexus::StageContext& ctx) override {

@@ -41,15 +41,15 @@ TEST(SelfIdentificationScore, MismatchedSizesAreErrors) {
 }
 
 TEST(SelfIdentificationScore, DetectionWithinToleranceOrNoneOnBothSides) {
-  const DetectionRule rule{0.03, 0.3};
+  const DetectionRule rule{0.03, 0.2};
   EXPECT_TRUE(detection_correct(at(0.10f), at(0.12f), rule));
   EXPECT_FALSE(detection_correct(at(0.10f), at(0.14f), rule));
   EXPECT_FALSE(detection_correct(std::nullopt, at(0.10f), rule));   // a missed obstacle
   EXPECT_FALSE(detection_correct(at(0.10f), std::nullopt, rule));   // a false alarm
   EXPECT_TRUE(detection_correct(std::nullopt, std::nullopt, rule));
-  EXPECT_TRUE(detection_correct(std::nullopt, at(0.35f), rule));    // beyond d_obs: none
-  EXPECT_TRUE(detection_correct(at(0.29f), at(0.31f), rule));       // straddling d_obs
-  EXPECT_FALSE(detection_correct(at(0.25f), std::nullopt, rule));
+  EXPECT_TRUE(detection_correct(std::nullopt, at(0.25f), rule));    // beyond range: none
+  EXPECT_TRUE(detection_correct(at(0.19f), at(0.21f), rule));       // straddling range
+  EXPECT_FALSE(detection_correct(at(0.15f), std::nullopt, rule));
 }
 
 TEST(SelfIdentificationEval, ScoresAfterTheWarmupAndSummarisesAtTheEnd) {

@@ -42,12 +42,12 @@ FrameScore score_points(const std::vector<std::uint32_t>& categories,
 
 bool detection_correct(const std::optional<CollisionPoint>& predicted,
                        const std::optional<CollisionPoint>& truth, const DetectionRule& rule) {
-  // None is an infinitely far obstacle; beyond d_obs both sides count as none, so a report at
-  // 0.29 m of a true 0.31 m is as right as the tolerance says, not a false alarm.
+  // None is an infinitely far obstacle; beyond `range` both sides count as none, so a report
+  // at 0.19 m of a true 0.21 m is as right as the tolerance says, not a false alarm.
   const double inf = std::numeric_limits<double>::infinity();
   const double p = predicted ? double(predicted->distance) : inf;
   const double t = truth ? double(truth->distance) : inf;
-  if (p > rule.d_obs && t > rule.d_obs) return true;
+  if (p > rule.range && t > rule.range) return true;
   return std::abs(p - t) <= rule.tolerance;
 }
 

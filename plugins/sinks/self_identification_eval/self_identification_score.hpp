@@ -9,7 +9,7 @@
 // scene's label of original point i (robot 1, operated object 5, any other object 6, 0 no
 // return). Detection (our rendering of Table 1's "detection accuracy"): an arm's frame is
 // correct when the reported and the true clearance differ by at most `tolerance`, or when
-// neither is within d_obs (no obstacle reported and none there); a missing side is an
+// neither is within `range` (no obstacle reported and none there); a missing side is an
 // infinitely far obstacle.
 #pragma once
 
@@ -36,7 +36,7 @@ FrameScore score_points(const std::vector<std::uint32_t>& categories,
 
 struct DetectionRule {
   double tolerance = 0.03;  // m
-  double d_obs = 0.3;       // m: a true obstacle farther than this counts as none
+  double range = 0.2;       // m: an obstacle farther than this counts as none, on both sides
 };
 
 bool detection_correct(const std::optional<CollisionPoint>& predicted,
