@@ -87,9 +87,62 @@ class SphereSkeletonStage final : public plexus::Stage {
   std::optional<SphereSkeleton> model_;
 };
 
+// The previous method's robot model (seed 001, section 5): every point within a fixed radius
+// of the skeleton is robot, and eq. 6 measures that radius to the interpolation points x_k, so
+// its neighbourhood is exactly the union of spheres of that radius at the x_k.
+class FixedSpheresStage final : public plexus::Stage {
+ public:
+  static plexus::StageContract contract() {
+    using plexus::ParamSpec;
+    namespace property = plexus::property;
+    return plexus::ContractBuilder("fixed_spheres", plexus::StageKind::approximator)
+        .doc("The robot model of seed 001's previous method (section 5): a sphere of one fixed "
+             "radius at every interpolation point x_k of every skeleton chain — the "
+             "neighbourhood fixed_radius_robot calls robot, since d(p) of eq. 6 is the distance "
+             "to the nearest x_k. Nothing is learnt; collision_predictor measures clearances "
+             "to it as it does to sphere_skeleton's model.")
+        .input<plexus::Skeleton>("skeleton", "the skeleton (forward_kinematics)")
+        .output<plexus::SphereModel>("spheres", "per skeleton chain, in its order: a sphere of "
+                                                "`radius` at each x_k, its link and movable flag")
+            .has_like(property::frame, "skeleton")
+        .param(ParamSpec::real("radius")
+                   .required()
+                   .unit("m")
+                   .range(0.0, 10.0)
+                   .doc("the radius of every sphere: fixed_radius_robot's radius"))
+        .build();
+  }
+
+  void configure(const plexus::Params& params) override {
+    radius_ = static_cast<float>(params.real("radius"));
+  }
+
+  void process(plexus::StageContext& ctx) override {
+    const auto skeleton = ctx.input<plexus::Skeleton>("skeleton");
+    plexus::SphereModel spheres;
+    spheres.frame_id = skeleton->frame_id;
+    spheres.stamp = skeleton->stamp;
+    for (const plexus::SkeletonChain& chain : skeleton->chains) {
+      plexus::SphereChain out;
+      out.name = chain.name;
+      out.centres = chain.points;
+      out.radii.assign(chain.points.size(), radius_);
+      out.link = chain.point_link;
+      for (const std::uint32_t link : chain.point_link) out.movable.push_back(chain.movable(link));
+      out.support.assign(chain.points.size(), 0);
+      spheres.chains.push_back(std::move(out));
+    }
+    ctx.output("spheres", std::move(spheres));
+  }
+
+ private:
+  float radius_ = 0.0f;
+};
+
 plexus::PluginManifest manifest() {
   plexus::PluginManifest m("sphere_skeleton");
   m.stage<SphereSkeletonStage>();
+  m.stage<FixedSpheresStage>();
   return m;
 }
 

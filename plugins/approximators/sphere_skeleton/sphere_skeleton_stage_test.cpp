@@ -46,6 +46,29 @@ void set_inputs(StageHarness& stage, const std::string& labels_frame = "camera")
   stage.set_input("skeleton", skeleton());
 }
 
+// The previous method's model: every x_k a sphere of the one radius, movable as its link.
+TEST(FixedSpheresStage, PutsTheRadiusAtEveryInterpolationPoint) {
+  plexus::Skeleton s = skeleton();
+  plexus::SkeletonChain torso;
+  torso.name = "torso";
+  torso.joints = {{0, 0, 0}, {0, 0, 0.5}};
+  torso.link_movable = {0};
+  torso.points = {{0, 0, 0}, {0, 0, 0.5}};
+  torso.point_link = {0, 0};
+  s.chains.push_back(torso);
+  StageHarness stage("fixed_spheres", "{radius: 0.12}");
+  stage.set_input("skeleton", s);
+  stage.run();
+  const auto spheres = stage.output<plexus::SphereModel>("spheres");
+  ASSERT_EQ(spheres->chains.size(), 2u);
+  EXPECT_EQ(spheres->frame_id, "camera");
+  EXPECT_EQ(spheres->chains[0].centres, s.chains[0].points);
+  EXPECT_EQ(spheres->chains[0].radii, (std::vector<float>{0.12f, 0.12f}));
+  EXPECT_EQ(spheres->chains[0].movable, (std::vector<std::uint8_t>{1, 1}));
+  EXPECT_EQ(spheres->chains[1].movable, (std::vector<std::uint8_t>{0, 0}));
+  EXPECT_THROW(StageHarness("fixed_spheres", "{}"), plexus::Error);  // radius is required
+}
+
 TEST(SphereSkeletonStage, LearnsTheRadiiOverFrames) {
   StageHarness stage("sphere_skeleton", "{k_fr: 0.5}");
   set_inputs(stage);
