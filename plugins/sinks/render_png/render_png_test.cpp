@@ -15,7 +15,9 @@
 #include "plexus/types/images.hpp"
 #include "plexus/types/obstacles.hpp"
 #include "plexus/types/pose.hpp"
+#include "plexus/types/robot.hpp"
 #include "render_png.hpp"
+#include "robot_render.hpp"
 
 namespace plexus::sinks {
 namespace {
@@ -68,6 +70,52 @@ plexus::DepthImage flat_depth() {
 cv::Vec3b bgr(const cv::Scalar& c) {
   return cv::Vec3b(static_cast<std::uint8_t>(c[0]), static_cast<std::uint8_t>(c[1]),
                    static_cast<std::uint8_t>(c[2]));
+}
+
+// Seed 001's picture: a flat wall 2 m away, 64 x 48, its left half in the ROI as robot, the
+// rest grey; a skeleton segment drawn in red across the picture; errors for a flat cloud.
+TEST(RenderRobot, ColoursTheRoiByCategoryAndDrawsTheSkeleton) {
+  plexus::Cloud cloud;
+  cloud.points = pcl::PointCloud<pcl::PointXYZ>(64, 48);
+  const PinholeIntrinsics k{50, 50, 31.5, 23.5};
+  std::vector<std::int32_t> roi(64 * 48, -1);
+  std::vector<std::uint32_t> categories;
+  for (int v = 0; v < 48; ++v)
+    for (int u = 0; u < 64; ++u) {
+      const float z = 2.0f;
+      cloud.points.at(u, v) = pcl::PointXYZ(float((u - k.cx) * z / k.fx), float((v - k.cy) * z / k.fy), z);
+      if (u < 32) {
+        roi[std::size_t(v * 64 + u)] = std::int32_t(categories.size());
+        categories.push_back(robot_category::robot);
+      }
+    }
+  plexus::Skeleton skeleton;
+  skeleton.chains.resize(1);
+  skeleton.chains[0].joints = {{-0.5f, 0.9f, 2.0f}, {0.5f, 0.9f, 2.0f}};  // row v = 46
+  RobotScene scene{cloud};
+  scene.categories = &categories;
+  scene.roi_of_point = &roi;
+  scene.skeleton = &skeleton;
+  const cv::Mat img = render_robot(scene, k);
+  ASSERT_EQ(img.cols, 64);
+  ASSERT_EQ(img.rows, 48);
+  const cv::Scalar robot = category_colour(robot_category::robot);
+  EXPECT_EQ(img.at<cv::Vec3b>(30, 20), cv::Vec3b(uchar(robot[0]), uchar(robot[1]), uchar(robot[2])));
+  const cv::Vec3b outside = img.at<cv::Vec3b>(30, 50);
+  EXPECT_TRUE(outside[0] == outside[1] && outside[1] == outside[2] && outside[0] > 0) << outside;
+  const cv::Vec3b line = img.at<cv::Vec3b>(46, 45);  // k.fy * 0.9 / 2 + 23.5 = 46
+  EXPECT_GT(line[2], 150);
+  EXPECT_LT(line[0], 80);
+
+  plexus::Cloud flat;
+  flat.points.resize(10);
+  RobotScene bad{flat};
+  EXPECT_THROW(render_robot(bad, k), plexus::Error);
+  std::vector<std::int32_t> short_map(5, 0);
+  RobotScene mismatched{cloud};
+  mismatched.categories = &categories;
+  mismatched.roi_of_point = &short_map;
+  EXPECT_THROW(render_robot(mismatched, k), plexus::Error);
 }
 
 TEST(RenderPng, DrawsTheSsvsWhereTheyAreInBothPanels) {
