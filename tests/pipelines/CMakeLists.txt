@@ -3,3 +3,7 @@
 plexus_add_test(NAME lola_pipeline_test SOURCES lola_pipeline_test.cpp
   LIBRARIES pcl_io)
 target_include_directories(lola_pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/sources/synthetic)
+plexus_add_test(NAME baxter_pipeline_test SOURCES baxter_pipeline_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/e2e/process.cpp LIBRARIES opencv_imgcodecs)
+target_include_directories(baxter_pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/e2e)
+target_compile_definitions(baxter_pipeline_test PRIVATE PLEXUS_EXE="$<TARGET_FILE:plexus_cli>")
