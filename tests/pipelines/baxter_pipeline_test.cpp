@@ -77,6 +77,17 @@ TEST(BaxterPipeline, TheCliRunWritesACollisionRecordPerFrame) {
   }
   EXPECT_EQ(frames, 90);
   EXPECT_LT(nearest_left, 0.3) << "no obstacle ever reported near the left arm";
+
+  // A calibration that puts the skeleton away from the robot's points is an error that says
+  // so, not a run that quietly finds nothing.
+  const auto wrong = test::run_process(
+      {PLEXUS_EXE, "run", (kPipelines / "baxter.yaml").string(), "--out",
+       (out.path() / "wrong").string(), "--frames", "3",
+       "--set", "fk.camera_from_robot={xyz: [0, 0, 20], rpy: [0, 0, 0]}"});
+  EXPECT_EQ(wrong.exit_code, 1) << wrong.err;
+  EXPECT_NE(wrong.err.find("stage 'roi' (skeleton_roi), frame 0"), std::string::npos) << wrong.err;
+  EXPECT_NE(wrong.err.find("check the transform from robot to camera"), std::string::npos)
+      << wrong.err;
 }
 
 std::string slurp(const fs::path& p) {

@@ -24,9 +24,11 @@ class SkeletonRoiStage final : public plexus::Stage {
              "points p with d(p) < r_roi, d(p) the distance to the nearest interpolation point "
              "x_k of any chain (eqs. 6, 7), and d(p) for each. The result is exactly the brute "
              "force's (same set, bitwise the same d), computed on a coarse grid of the x_k. The "
-             "output is unorganized, in input order, with the input's frame and stamp; an empty "
-             "ROI is 0 points, not an error. Refuses a skeleton in another frame than the cloud, "
-             "or one without (or with non-finite) interpolation points.")
+             "output is unorganized, in input order, with the input's frame and stamp. A ROI of "
+             "fewer than min_points points is an error (the camera does not see the robot where "
+             "the skeleton says: a wrong camera_from_robot, or the view is blocked); so are a "
+             "skeleton in another frame than the cloud and one without (or with non-finite) "
+             "interpolation points.")
         .input<plexus::Cloud>("cloud", "the scene, any organization; non-finite points are skipped")
         .input<plexus::Skeleton>("skeleton", "the robot's skeleton, in the cloud's frame")
             .needs_same(property::frame, "cloud", property::frame)
@@ -45,11 +47,18 @@ class SkeletonRoiStage final : public plexus::Stage {
                    .range(1e-3, 100.0)
                    .doc("r_ROI of eq. 7: points nearer than this to some x_k are kept (seed 001: "
                         "0.4 m)"))
+        .param(ParamSpec::integer("min_points", 1)
+                   .at_least(0)
+                   .unit("points")
+                   .doc("a ROI with fewer points is an error, not an empty result downstream "
+                        "stages would silently make nothing of; 0 accepts an empty ROI"))
         .build();
   }
 
   void configure(const plexus::Params& params) override {
     roi_ = plexus::filters::SkeletonRoi(static_cast<float>(params.real("r_roi")));
+    min_points_ = static_cast<std::size_t>(params.integer("min_points"));
+    r_roi_ = params.real("r_roi");
   }
 
   void process(plexus::StageContext& ctx) override {
@@ -77,6 +86,15 @@ class SkeletonRoiStage final : public plexus::Stage {
                                                           static_cast<double>(roi.finite)
                                                     : 0.0);
     if (roi.points.empty()) ctx.results().count("frames_with_empty_roi");
+    if (roi.points.size() < min_points_)
+      throw plexus::Error(
+          ctx.stage_id() + ": " + std::to_string(roi.points.size()) + " of the cloud's " +
+          std::to_string(roi.finite) + " finite points lie within r_roi = " +
+          plexus::format_number(r_roi_) + " m of the skeleton's " +
+          std::to_string(x.size()) + " interpolation points (min_points " +
+          std::to_string(min_points_) + "): the camera does not see the robot where the "
+          "skeleton puts it — check the transform from robot to camera (forward_kinematics' "
+          "camera_from_robot or calibration_pairs) and that the robot is in view");
 
     plexus::PointScalars distance;
     distance.values = std::move(roi.distance);
@@ -90,6 +108,8 @@ class SkeletonRoiStage final : public plexus::Stage {
   }
 
  private:
+  std::size_t min_points_ = 1;
+  double r_roi_ = 0.4;  // as written, for messages
   plexus::filters::SkeletonRoi roi_{0.4f};  // keeps the grid's buffers from frame to frame
   std::size_t last_size_ = 0;
 };

@@ -217,8 +217,25 @@ TEST(SkeletonRoiStage, OutputsTheRoiCloudIndexMapAndDistances) {
   EXPECT_EQ(stage.results().series().at("roi_fraction").values(), std::vector<double>{2.0 / 3.0});
 }
 
+// An empty ROI is what a wrong camera_from_robot gives: an error saying so, unless the
+// pipeline accepts it with min_points: 0.
+TEST(SkeletonRoiStage, AnEmptyRoiIsAnErrorUnlessMinPointsIsZero) {
+  StageHarness strict("skeleton_roi", "{r_roi: 0.05}");
+  strict.set_input("cloud", organized_cloud());
+  strict.set_input("skeleton", one_point_skeleton("camera"));
+  try {
+    strict.run();
+    FAIL() << "an empty ROI was accepted";
+  } catch (const plexus::Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("0 of the cloud's 3 finite points lie within r_roi = 0.05 m"),
+              std::string::npos) << msg;
+    EXPECT_NE(msg.find("check the transform from robot to camera"), std::string::npos) << msg;
+  }
+}
+
 TEST(SkeletonRoiStage, RRoiSetsTheRadiusAndAnEmptyRoiIsZeroPoints) {
-  StageHarness stage("skeleton_roi", "{r_roi: 0.05}");
+  StageHarness stage("skeleton_roi", "{r_roi: 0.05, min_points: 0}");
   stage.set_input("cloud", organized_cloud());
   stage.set_input("skeleton", one_point_skeleton("camera"));
   stage.run();
