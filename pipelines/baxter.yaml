@@ -112,7 +112,8 @@ stages:
 
   spheres:
     use: sphere_skeleton
-    inputs: { cloud: roi.cloud, categories: selfid.categories, skeleton: fk.skeleton }
+    inputs: { cloud: roi.cloud, categories: selfid.categories, skeleton: fk.skeleton,
+              nearest: roi.nearest }    # eq. 6 found each point's nearest x_k already
 
   collision:
     use: collision_predictor

@@ -98,11 +98,16 @@ void SphereSkeleton::assign_robot_points() {
 
 void SphereSkeleton::update(const pcl::PointCloud<pcl::PointXYZ>& cloud,
                             const std::vector<std::uint32_t>& categories,
-                            const Skeleton& skeleton, SphereModel& model) {
+                            const Skeleton& skeleton, SphereModel& model,
+                            const std::vector<std::uint32_t>* nearest) {
   if (categories.size() != cloud.size())
     throw Error("input 'categories' has " + std::to_string(categories.size()) +
                 " labels but input 'cloud' has " + std::to_string(cloud.size()) +
                 " points: they must be aligned (the self-identification of this ROI cloud)");
+  if (nearest && nearest->size() != cloud.size())
+    throw Error("input 'nearest' has " + std::to_string(nearest->size()) +
+                " entries but input 'cloud' has " + std::to_string(cloud.size()) +
+                " points: they must be aligned (skeleton_roi's nearest of this ROI cloud)");
   check_or_start(skeleton);
 
   cx_.clear();
@@ -115,6 +120,40 @@ void SphereSkeleton::update(const pcl::PointCloud<pcl::PointXYZ>& cloud,
       cz_.push_back(x.z());
     }
   }
+  if (nearest) {
+    assign_known_nearest(cloud, categories, *nearest);
+  } else {
+    gather_robot_points(cloud, categories);
+    assign_robot_points();
+  }
+  finish_update(skeleton, model);
+}
+
+void SphereSkeleton::assign_known_nearest(const pcl::PointCloud<pcl::PointXYZ>& cloud,
+                                          const std::vector<std::uint32_t>& categories,
+                                          const std::vector<std::uint32_t>& nearest) {
+  farthest_squared_.assign(cx_.size(), 0.0f);
+  support_.assign(cx_.size(), 0);
+  robot_points_ = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const pcl::PointXYZ& p = cloud[i];
+    if (categories[i] != robot_category::robot) continue;
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    const std::uint32_t k = nearest[i];
+    if (k >= cx_.size())
+      throw Error("input 'nearest' gives point " + std::to_string(i) + " the x_k " +
+                  std::to_string(k) + ", but the skeleton has " + std::to_string(cx_.size()) +
+                  ": connect the nearest of the skeleton_roi that used this skeleton");
+    // The same expression as nearest_centres(): ((dx dx + dy dy) + dz dz) in float.
+    const float dx = p.x - cx_[k], dy = p.y - cy_[k], dz = p.z - cz_[k];
+    farthest_squared_[k] = std::max(farthest_squared_[k], dx * dx + dy * dy + dz * dz);
+    ++support_[k];
+    ++robot_points_;
+  }
+}
+
+void SphereSkeleton::gather_robot_points(const pcl::PointCloud<pcl::PointXYZ>& cloud,
+                                         const std::vector<std::uint32_t>& categories) {
   px_.clear();
   py_.clear();
   pz_.clear();
@@ -133,8 +172,9 @@ void SphereSkeleton::update(const pcl::PointCloud<pcl::PointXYZ>& cloud,
   pz_.resize(padded, 0.0f);
   farthest_squared_.assign(cx_.size(), 0.0f);
   support_.assign(cx_.size(), 0);
-  assign_robot_points();
+}
 
+void SphereSkeleton::finish_update(const Skeleton& skeleton, SphereModel& model) {
   const float k_fr = static_cast<float>(params_.k_fr);
   model.chains.resize(skeleton.chains.size());
   model.frame_id = skeleton.frame_id;

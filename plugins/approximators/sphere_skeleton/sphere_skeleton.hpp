@@ -40,9 +40,12 @@ class SphereSkeleton {
   // movable flags, |X_k| as support) into `model`, in the skeleton's chain order, frame and
   // stamp. Throws plexus::Error when categories are not one per point, the skeleton has no
   // interpolation point, or its chains (names, numbers of x_k) differ from the first frame's.
+  // `nearest`, when given, is each point's nearest x_k already found (skeleton_roi's: eq. 6's
+  // minimum is over the same x_k), so Alg. 3's search is not made again; one entry per point,
+  // each below the skeleton's point count (an error otherwise).
   void update(const pcl::PointCloud<pcl::PointXYZ>& cloud,
               const std::vector<std::uint32_t>& categories, const Skeleton& skeleton,
-              SphereModel& model);
+              SphereModel& model, const std::vector<std::uint32_t>* nearest = nullptr);
 
   // Spheres updated (|X_k| >= T_k) on the last frame.
   std::size_t updated() const { return updated_; }
@@ -52,6 +55,12 @@ class SphereSkeleton {
  private:
   void check_or_start(const Skeleton& skeleton);
   void assign_robot_points();
+  void gather_robot_points(const pcl::PointCloud<pcl::PointXYZ>& cloud,
+                           const std::vector<std::uint32_t>& categories);
+  void assign_known_nearest(const pcl::PointCloud<pcl::PointXYZ>& cloud,
+                            const std::vector<std::uint32_t>& categories,
+                            const std::vector<std::uint32_t>& nearest);
+  void finish_update(const Skeleton& skeleton, SphereModel& model);
 
   SphereSkeletonParams params_;
   std::map<std::string, std::vector<float>> radii_;  // r*_k per chain name (state of eq. 10)

@@ -39,6 +39,12 @@ class SphereSkeletonStage final : public plexus::Stage {
         .input<plexus::Skeleton>("skeleton", "the skeleton in the cloud's frame "
                                              "(forward_kinematics)")
             .needs_same(property::frame, "cloud", property::frame)
+        .optional_input<plexus::Labels>("nearest",
+                                        "per ROI point, the index of its nearest x_k over all "
+                                        "chains (skeleton_roi's nearest: eq. 6 finds it): "
+                                        "connected, Alg. 3's search is not made again; the "
+                                        "result is the same")
+            .needs_same(property::frame, "cloud", property::frame)
         .output<plexus::SphereModel>("spheres", "per skeleton chain, in its order: a sphere at "
                                                 "each x_k with its filtered radius r*_k, link, "
                                                 "movable flag and |X_k| of this frame (support)")
@@ -66,11 +72,13 @@ class SphereSkeletonStage final : public plexus::Stage {
     const auto cloud = ctx.input<plexus::Cloud>("cloud");
     const auto categories = ctx.input<plexus::Labels>("categories");
     const auto skeleton = ctx.input<plexus::Skeleton>("skeleton");
+    const auto nearest = ctx.input<plexus::Labels>("nearest");
     require_same_frame(*cloud, categories->frame_id, "categories");
     require_same_frame(*cloud, skeleton->frame_id, "skeleton");
 
     plexus::SphereModel spheres;
-    model_->update(cloud->points, categories->values, *skeleton, spheres);
+    model_->update(cloud->points, categories->values, *skeleton, spheres,
+                   nearest ? &nearest->values : nullptr);
 
     plexus::Results& r = ctx.results();
     r.record("robot_points", static_cast<double>(model_->robot_points()));

@@ -131,6 +131,43 @@ TEST(SphereSkeleton, RefusesASkeletonThatChangesDuringTheRun) {
   EXPECT_THROW(run(model, Frame{}, fewer), plexus::Error);
 }
 
+// skeleton_roi's nearest x_k (eq. 6's argmin over the same x_k) gives the same model as
+// Alg. 3's own search, frame after frame; a misaligned or out-of-range one is refused.
+TEST(SphereSkeleton, AGivenNearestCentreGivesTheSameModel) {
+  Frame frame;
+  frame.ring({0, 0, 1}, 25, 0.08f, 0.1f);
+  frame.ring({0.5f, 0, 1}, 30, 0.06f, 0.07f);
+  frame.ring({0.5f, 0.3f, 1}, 22, 0.05f, 0.05f);
+  frame.ring({1, 0, 1}, 10, 0.05f, 0.05f, cat::other);
+  const Skeleton s = skeleton();
+  std::vector<Vector3f> x;
+  for (const auto& chain : s.chains) x.insert(x.end(), chain.points.begin(), chain.points.end());
+  std::vector<std::uint32_t> nearest;
+  for (const auto& p : frame.cloud) {
+    std::uint32_t best = 0;
+    for (std::uint32_t k = 1; k < x.size(); ++k)
+      if ((p.getVector3fMap() - x[k]).squaredNorm() < (p.getVector3fMap() - x[best]).squaredNorm())
+        best = k;
+    nearest.push_back(best);
+  }
+  SphereSkeleton searched(SphereSkeletonParams{}), given(SphereSkeletonParams{});
+  for (int f = 0; f < 3; ++f) {
+    SphereModel a, b;
+    searched.update(frame.cloud, frame.categories, s, a);
+    given.update(frame.cloud, frame.categories, s, b, &nearest);
+    ASSERT_EQ(a.chains.size(), b.chains.size());
+    for (std::size_t c = 0; c < a.chains.size(); ++c) {
+      EXPECT_EQ(a.chains[c].radii, b.chains[c].radii) << "frame " << f << " chain " << c;
+      EXPECT_EQ(a.chains[c].support, b.chains[c].support) << "frame " << f << " chain " << c;
+    }
+    EXPECT_EQ(searched.robot_points(), given.robot_points());
+  }
+  std::vector<std::uint32_t> short_nearest(3, 0), beyond(frame.cloud.size(), 9);
+  SphereModel out;
+  EXPECT_THROW(given.update(frame.cloud, frame.categories, s, out, &short_nearest), plexus::Error);
+  EXPECT_THROW(given.update(frame.cloud, frame.categories, s, out, &beyond), plexus::Error);
+}
+
 TEST(SphereSkeleton, RefusesMisalignedCategories) {
   SphereSkeleton model({0.8, 20});
   Frame frame;

@@ -17,6 +17,7 @@ constexpr std::size_t kLanes = 4;
 // Grid cells per r_ROI along each axis.
 constexpr double kCellsPerRadius = 3.0;
 using Float4 = float __attribute__((vector_size(16)));
+using Int4 = std::int32_t __attribute__((vector_size(16)));
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr int kMaxCellsPerAxis = 64;
 // Padding candidates sit here: their squared distance to any point is +inf.
@@ -30,18 +31,23 @@ inline float squared_distance(float px, float py, float pz, float qx, float qy, 
   return (dx * dx + dy * dy) + dz * dz;
 }
 
-// min(best, squared distance of p to each of the 4 candidates at q), lane by lane.
-inline Float4 lane_min(Float4 best, Float4 px, Float4 py, Float4 pz, const float* qx,
-                       const float* qy, const float* qz) {
+// min(best, squared distance of p to each of the 4 candidates at q), lane by lane, and in
+// `index` the k of the candidate that gave it (the earlier one on a tie: a strict <).
+inline void lane_min(Float4& best, Int4& index, Float4 px, Float4 py, Float4 pz, const float* qx,
+                     const float* qy, const float* qz, const std::uint32_t* qk) {
   Float4 x, y, z;
+  Int4 k;
   std::memcpy(&x, qx, sizeof x);
   std::memcpy(&y, qy, sizeof y);
   std::memcpy(&z, qz, sizeof z);
+  std::memcpy(&k, qk, sizeof k);
   const Float4 dx = px - x;
   const Float4 dy = py - y;
   const Float4 dz = pz - z;
   const Float4 s = (dx * dx + dy * dy) + dz * dz;
-  return s < best ? s : best;
+  const Int4 nearer = s < best;  // all ones or 0 per lane
+  best = s < best ? s : best;
+  index = (index & ~nearer) | (k & nearer);
 }
 
 bool finite(const pcl::PointXYZ& p) {
@@ -51,14 +57,17 @@ bool finite(const pcl::PointXYZ& p) {
 void start(const pcl::PointCloud<pcl::PointXYZ>& cloud, RoiPoints& out) {
   out.points.clear();
   out.distance.clear();
+  out.nearest.clear();
   out.index_of.assign(cloud.size(), -1);
   out.finite = 0;
 }
 
-void keep(const pcl::PointXYZ& p, std::size_t input_index, float distance, RoiPoints& out) {
+void keep(const pcl::PointXYZ& p, std::size_t input_index, float distance, std::uint32_t nearest,
+          RoiPoints& out) {
   out.index_of[input_index] = static_cast<std::int32_t>(out.points.size());
   out.points.points.push_back(p);
   out.distance.push_back(distance);
+  out.nearest.push_back(nearest);
 }
 
 void finish(RoiPoints& out) {
@@ -96,10 +105,16 @@ void skeleton_roi_brute_force(const pcl::PointCloud<pcl::PointXYZ>& cloud,
     if (!finite(p)) continue;
     ++out.finite;
     float best = std::numeric_limits<float>::infinity();
-    for (const Eigen::Vector3f& q : x)
-      best = std::min(best, squared_distance(p.x, p.y, p.z, q.x(), q.y(), q.z()));
+    std::uint32_t nearest = 0;
+    for (std::uint32_t k = 0; k < x.size(); ++k) {
+      const float s = squared_distance(p.x, p.y, p.z, x[k].x(), x[k].y(), x[k].z());
+      if (s < best) {
+        best = s;
+        nearest = k;
+      }
+    }
     const float d = std::sqrt(best);
-    if (d < r_roi) keep(p, i, d, out);
+    if (d < r_roi) keep(p, i, d, nearest, out);
   }
   finish(out);
 }
@@ -220,6 +235,7 @@ void SkeletonRoi::build_grid(const std::vector<Eigen::Vector3f>& x) {
   cx_.clear();
   cy_.clear();
   cz_.clear();
+  ck_.clear();
   for (std::size_t c = 0; c < cells; ++c) {
     cell_begin_[c] = static_cast<std::uint32_t>(cx_.size());
     const std::uint32_t b = list_begin_[c], e = list_begin_[c + 1];
@@ -236,6 +252,7 @@ void SkeletonRoi::build_grid(const std::vector<Eigen::Vector3f>& x) {
         cx_.push_back(q.x());
         cy_.push_back(q.y());
         cz_.push_back(q.z());
+        ck_.push_back(list_point_[s]);  // ascending k within the cell: pass 2 filled them so
         ++kept;
       }
     cell_count_[c] = kept;
@@ -243,6 +260,7 @@ void SkeletonRoi::build_grid(const std::vector<Eigen::Vector3f>& x) {
       cx_.push_back(kFar);
       cy_.push_back(kFar);
       cz_.push_back(kFar);
+      ck_.push_back(0);
     }
   }
   cell_begin_[cells] = static_cast<std::uint32_t>(cx_.size());
@@ -260,6 +278,7 @@ void SkeletonRoi::select(const pcl::PointCloud<pcl::PointXYZ>& cloud,
   const float* cx = cx_.data();
   const float* cy = cy_.data();
   const float* cz = cz_.data();
+  const std::uint32_t* ck = ck_.data();
   std::size_t finite_points = 0;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const pcl::PointXYZ& p = cloud[i];
@@ -285,10 +304,21 @@ void SkeletonRoi::select(const pcl::PointCloud<pcl::PointXYZ>& cloud,
     const Float4 py = {p.y, p.y, p.y, p.y};
     const Float4 pz = {p.z, p.z, p.z, p.z};
     Float4 lanes = {kInf, kInf, kInf, kInf};
+    Int4 index = {0, 0, 0, 0};
     for (std::uint32_t b = begin; b < end; b += kLanes)
-      lanes = lane_min(lanes, px, py, pz, cx + b, cy + b, cz + b);
-    const float best = std::min(std::min(lanes[0], lanes[1]), std::min(lanes[2], lanes[3]));
-    if (best <= t2) keep(p, i, std::sqrt(best), out);
+      lane_min(lanes, index, px, py, pz, cx + b, cy + b, cz + b, ck + b);
+    // The lanes' minimum; of equal ones the smallest k, as the reference's strict < over
+    // ascending k keeps the first (within a lane the candidates ascend in k too).
+    float best = lanes[0];
+    std::uint32_t nearest = static_cast<std::uint32_t>(index[0]);
+    for (std::size_t l = 1; l < kLanes; ++l) {
+      const auto k = static_cast<std::uint32_t>(index[l]);
+      if (lanes[l] < best || (lanes[l] == best && k < nearest)) {
+        best = lanes[l];
+        nearest = k;
+      }
+    }
+    if (best <= t2) keep(p, i, std::sqrt(best), nearest, out);
   }
   out.finite = finite_points;
   finish(out);

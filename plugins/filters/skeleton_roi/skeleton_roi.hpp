@@ -7,6 +7,7 @@
 //   plexus::filters::RoiPoints r;
 //   roi.select(cloud.points, x, r);
 //   // r.points: the ROI points in input order; r.distance[i]: d of r.points[i];
+//   // r.nearest[i]: the index k of the x_k at that distance (the first on a tie);
 //   // r.index_of[j]: the ROI index of input point j, or -1 (outside, or not finite)
 //
 // Arithmetic (both methods): the squared distance is (dx·dx + dy·dy) + dz·dz in float with
@@ -30,6 +31,7 @@ namespace plexus::filters {
 struct RoiPoints {
   pcl::PointCloud<pcl::PointXYZ> points;  // the ROI points, input order, unorganized
   std::vector<float> distance;            // d(p) of each ROI point, metres (eq. 6)
+  std::vector<std::uint32_t> nearest;     // the k of that x_k (the first on a tie), chain order
   std::vector<std::int32_t> index_of;     // per input point: its index in `points`, or -1
   std::size_t finite = 0;                 // finite input points (the ROI fraction's base)
 };
@@ -81,6 +83,7 @@ class SkeletonRoi {
   std::vector<std::uint32_t> cell_begin_;
   std::vector<std::uint32_t> cell_count_;
   std::vector<float> cx_, cy_, cz_;
+  std::vector<std::uint32_t> ck_;  // each candidate's k (padding: 0, never the nearest)
   // Before pruning: per cell the x_k within reach, with their nearest and farthest distance to
   // the cell's box.
   std::vector<std::uint32_t> list_begin_, list_point_;

@@ -7,6 +7,7 @@
 #include "plexus/plugin_export.hpp"
 #include "plexus/types/cloud.hpp"
 #include "plexus/types/index_map.hpp"
+#include "plexus/types/labels.hpp"
 #include "plexus/types/robot.hpp"
 #include "plexus/types/scalars.hpp"
 #include "skeleton_roi.hpp"
@@ -41,6 +42,12 @@ class SkeletonRoiStage final : public plexus::Stage {
         .output<plexus::PointScalars>("distance",
                                       "d(p) of eq. 6 for each ROI point, aligned with the ROI "
                                       "cloud: quantity 'distance to the skeleton', unit m")
+            .has_like(property::frame, "cloud")
+        .output<plexus::Labels>("nearest",
+                                "for each ROI point, the index k of its nearest x_k (the one "
+                                "eq. 6's minimum is of; over all chains in chain order, the "
+                                "first on a tie): sphere_skeleton's assignment of Alg. 3, "
+                                "given so that it is not searched again")
             .has_like(property::frame, "cloud")
         .param(ParamSpec::real("r_roi", 0.4)
                    .unit("m")
@@ -95,6 +102,12 @@ class SkeletonRoiStage final : public plexus::Stage {
           std::to_string(min_points_) + "): the camera does not see the robot where the "
           "skeleton puts it — check the transform from robot to camera (forward_kinematics' "
           "camera_from_robot or calibration_pairs) and that the robot is in view");
+
+    plexus::Labels nearest;
+    nearest.values = std::move(roi.nearest);
+    nearest.frame_id = cloud->frame_id;
+    nearest.stamp = cloud->stamp;
+    ctx.output("nearest", std::move(nearest));
 
     plexus::PointScalars distance;
     distance.values = std::move(roi.distance);

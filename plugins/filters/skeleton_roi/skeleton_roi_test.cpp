@@ -82,6 +82,7 @@ void expect_same(const RoiPoints& fast, const RoiPoints& brute) {
     ASSERT_EQ(std::memcmp(&fast.distance[i], &brute.distance[i], sizeof(float)), 0)
         << "roi point " << i << ": " << fast.distance[i] << " vs " << brute.distance[i];
     ASSERT_EQ(fast.points[i].x, brute.points[i].x);
+    ASSERT_EQ(fast.nearest[i], brute.nearest[i]) << "roi point " << i;
   }
 }
 
@@ -146,6 +147,9 @@ TEST(SkeletonRoi, DistanceIsToTheNearestPointOfAnyChain) {
   ASSERT_EQ(out.points.size(), 2u);
   EXPECT_FLOAT_EQ(out.distance[0], std::sqrt(0.25f + 0.09f));
   EXPECT_NEAR(out.distance[1], 0.1f, 1e-6f);
+  // The nearest x_k by index over all chains, the first of a tie: x_0 and x_1 are equally far
+  // from the first point.
+  EXPECT_EQ(out.nearest, (std::vector<std::uint32_t>{0, 2}));
 }
 
 TEST(SkeletonRoi, SkipsNonFinitePointsAndRefusesABadSkeleton) {
