@@ -1,6 +1,7 @@
 // sphere_skeleton_stage.cpp — the sphere_skeleton approximator stage and the plugin's manifest.
 #include <optional>
 
+#include "plexus/frame_check.hpp"
 #include "plexus/plexus.hpp"
 #include "plexus/plugin_export.hpp"
 #include "plexus/types/cloud.hpp"
@@ -10,12 +11,6 @@
 
 namespace plexus::approximators {
 namespace {
-
-void require_same_frame(const plexus::Cloud& cloud, const std::string& frame, const char* port) {
-  if (!cloud.frame_id.empty() && !frame.empty() && frame != cloud.frame_id)
-    throw plexus::Error(std::string("input '") + port + "' is in frame '" + frame +
-                        "' but input 'cloud' is in frame '" + cloud.frame_id + "'");
-}
 
 class SphereSkeletonStage final : public plexus::Stage {
  public:
@@ -73,8 +68,8 @@ class SphereSkeletonStage final : public plexus::Stage {
     const auto categories = ctx.input<plexus::Labels>("categories");
     const auto skeleton = ctx.input<plexus::Skeleton>("skeleton");
     const auto nearest = ctx.input<plexus::Labels>("nearest");
-    require_same_frame(*cloud, categories->frame_id, "categories");
-    require_same_frame(*cloud, skeleton->frame_id, "skeleton");
+    plexus::require_same_frame(cloud->frame_id, categories->frame_id, "categories");
+    plexus::require_same_frame(cloud->frame_id, skeleton->frame_id, "skeleton");
 
     plexus::SphereModel spheres;
     model_->update(cloud->points, categories->values, *skeleton, spheres,

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -18,6 +19,8 @@
 #include <Eigen/Core>
 
 #include "plexus/error.hpp"
+#include "plexus/frame_check.hpp"
+#include "plexus/results.hpp"
 #include "plexus/types/robot.hpp"
 
 namespace plexus::segmenters {
@@ -108,13 +111,17 @@ inline void require_distance_per_point(std::size_t cloud_points, std::size_t dis
                 " points: d(p) must be aligned with the ROI cloud (both from skeleton_roi)");
 }
 
-// Throws plexus::Error when two inputs that must be in one frame are not; an empty frame_id
-// (a producer that does not say) is not compared.
-inline void require_same_frame(const std::string& cloud_frame, const std::string& other_frame,
-                               const char* other_port) {
-  if (!cloud_frame.empty() && !other_frame.empty() && cloud_frame != other_frame)
-    throw Error(std::string("input '") + other_port + "' is in frame '" + other_frame +
-                "' but input 'cloud' is in frame '" + cloud_frame + "'");
+// Records each category's point count of this frame as the series `<category>_points`.
+inline void record_category_points(
+    plexus::Results& results, const std::array<std::size_t, robot_category::count>& points) {
+  static const std::array<std::string, robot_category::count> names = [] {
+    std::array<std::string, robot_category::count> n;
+    for (std::uint32_t c = 0; c < robot_category::count; ++c)
+      n[c] = std::string(robot_category::name(c)) + "_points";
+    return n;
+  }();
+  for (std::uint32_t c = robot_category::robot; c < robot_category::count; ++c)
+    results.record(names[c], static_cast<double>(points[c]));
 }
 
 }  // namespace plexus::segmenters

@@ -81,9 +81,7 @@ class FixedRadiusRobotStage final : public plexus::Stage {
     categories.stamp = cloud->stamp;
     const auto counts =
         previous_->segment(cloud->points, distance->values, *skeleton, categories.values);
-    for (std::uint32_t c = robot_category::robot; c < robot_category::count; ++c)
-      ctx.results().record(std::string(robot_category::name(c)) + "_points",
-                           static_cast<double>(counts[c]));
+    record_category_points(ctx.results(), counts);
     ctx.output("categories", std::move(categories));
   }
 

@@ -90,9 +90,7 @@ class SelfIdentificationStage final : public plexus::Stage {
         cloud->points, clusters->indices, distance->values, *skeleton, categories.values);
 
     plexus::Results& r = ctx.results();
-    for (std::uint32_t c = robot_category::robot; c < robot_category::count; ++c)
-      r.record(std::string(robot_category::name(c)) + "_points",
-               static_cast<double>(counts.points[c]));
+    record_category_points(r, counts.points);
     r.record("robot_superpixels", static_cast<double>(counts.superpixels[robot_category::robot]));
     r.count("unclustered_points", static_cast<std::int64_t>(counts.unclustered));
     ctx.output("categories", std::move(categories));

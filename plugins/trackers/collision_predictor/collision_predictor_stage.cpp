@@ -3,6 +3,7 @@
 #include <optional>
 
 #include "collision_predictor.hpp"
+#include "plexus/frame_check.hpp"
 #include "plexus/plexus.hpp"
 #include "plexus/plugin_export.hpp"
 #include "plexus/types/cloud.hpp"
@@ -11,12 +12,6 @@
 
 namespace plexus::trackers {
 namespace {
-
-void require_same_frame(const plexus::Cloud& cloud, const std::string& frame, const char* port) {
-  if (!cloud.frame_id.empty() && !frame.empty() && frame != cloud.frame_id)
-    throw plexus::Error(std::string("input '") + port + "' is in frame '" + frame +
-                        "' but input 'cloud' is in frame '" + cloud.frame_id + "'");
-}
 
 CollisionParams read_params(const plexus::Params& p) {
   CollisionParams params;
@@ -83,8 +78,8 @@ class CollisionPredictorStage final : public plexus::Stage {
     const auto cloud = ctx.input<plexus::Cloud>("cloud");
     const auto categories = ctx.input<plexus::Labels>("categories");
     const auto spheres = ctx.input<plexus::SphereModel>("spheres");
-    require_same_frame(*cloud, categories->frame_id, "categories");
-    require_same_frame(*cloud, spheres->frame_id, "spheres");
+    plexus::require_same_frame(cloud->frame_id, categories->frame_id, "categories");
+    plexus::require_same_frame(cloud->frame_id, spheres->frame_id, "spheres");
 
     plexus::CollisionPoints collisions;
     predictor_->predict(cloud->points, categories->values, *spheres, collisions);
