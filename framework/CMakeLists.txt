@@ -2,6 +2,7 @@
 add_library(plexus SHARED
   src/atomic_file.cpp
   src/contract.cpp
+  src/cpu.cpp
   src/file_glob.cpp
   src/filter_output.cpp
   src/frame_files.cpp

@@ -7,21 +7,22 @@
 #include <limits>
 #include <string>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include "plexus/cpu.hpp"
 #include "plexus/error.hpp"
 
 namespace plexus::filters {
 namespace {
 
-// Candidates are scanned kLanes at a time, as one vector of 4 floats.
-constexpr std::size_t kLanes = 4;
 // Grid cells per r_ROI along each axis.
-constexpr double kCellsPerRadius = 3.0;
+constexpr double kCellsPerRadius = 2.0;
 using Float4 = float __attribute__((vector_size(16)));
 using Int4 = std::int32_t __attribute__((vector_size(16)));
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr int kMaxCellsPerAxis = 64;
-// Padding candidates sit here: their squared distance to any point is +inf.
-constexpr float kFar = 1e30f;
 
 // The squared distance both methods use, in one place so that they round alike.
 inline float squared_distance(float px, float py, float pz, float qx, float qy, float qz) {
@@ -29,25 +30,6 @@ inline float squared_distance(float px, float py, float pz, float qx, float qy, 
   const float dy = py - qy;
   const float dz = pz - qz;
   return (dx * dx + dy * dy) + dz * dz;
-}
-
-// min(best, squared distance of p to each of the 4 candidates at q), lane by lane, and in
-// `index` the k of the candidate that gave it (the earlier one on a tie: a strict <).
-inline void lane_min(Float4& best, Int4& index, Float4 px, Float4 py, Float4 pz, const float* qx,
-                     const float* qy, const float* qz, const std::uint32_t* qk) {
-  Float4 x, y, z;
-  Int4 k;
-  std::memcpy(&x, qx, sizeof x);
-  std::memcpy(&y, qy, sizeof y);
-  std::memcpy(&z, qz, sizeof z);
-  std::memcpy(&k, qk, sizeof k);
-  const Float4 dx = px - x;
-  const Float4 dy = py - y;
-  const Float4 dz = pz - z;
-  const Float4 s = (dx * dx + dy * dy) + dz * dz;
-  const Int4 nearer = s < best;  // all ones or 0 per lane
-  best = s < best ? s : best;
-  index = (index & ~nearer) | (k & nearer);
 }
 
 bool finite(const pcl::PointXYZ& p) {
@@ -167,36 +149,46 @@ void SkeletonRoi::build_grid(const std::vector<Eigen::Vector3f>& x) {
     first = std::max(0, static_cast<int>(std::floor((from - box_lo_[a]) / cell_size[a])));
     last = std::min(n_[a] - 1, static_cast<int>(std::floor((to - box_lo_[a]) / cell_size[a])));
   };
-  auto gap = [&](int a, int index, double q) {
-    const double cell_lo = box_lo_[a] + index * cell_size[a];
-    return std::max({cell_lo - q, q - (cell_lo + cell_size[a]), 0.0});
-  };
-  // Every cell whose box is within `reach` of x_k: per row (j, l) of cells, the x range that
-  // is left once the row's y and z gaps are taken.
-  auto for_each_cell_near = [&](const Eigen::Vector3f& q, auto&& visit) {
-    int j0, j1, l0, l1;
-    cell_range(1, q.y() - reach, q.y() + reach, j0, j1);
-    cell_range(2, q.z() - reach, q.z() + reach, l0, l1);
-    for (int l = l0; l <= l1; ++l) {
-      const double gz = gap(2, l, q.z());
-      for (int j = j0; j <= j1; ++j) {
-        const double gy = gap(1, j, q.y());
-        const double rest2 = reach2 - gy * gy - gz * gz;
-        if (rest2 < 0.0) continue;
-        const double rx = std::sqrt(rest2);
-        int i0, i1;
-        cell_range(0, q.x() - rx, q.x() + rx, i0, i1);
-        const std::size_t row = static_cast<std::size_t>(n_[0]) *
-                                (static_cast<std::size_t>(j) + static_cast<std::size_t>(n_[1]) * l);
-        for (int i = i0; i <= i1; ++i) visit(row + i, i, j, l);
+
+  // Pass 1: every (cell, x_k) with the cell's box within `reach` of x_k, with the squared
+  // nearest and farthest distance from x_k to the box, x_k by x_k. Per axis the gaps and far
+  // ends of the cells in reach are computed once; a cell's are their sums.
+  visits_.clear();
+  for (std::uint32_t k = 0; k < x.size(); ++k) {
+    const Eigen::Vector3f& q = x[k];
+    int first[3], last[3];
+    double near2[3][kMaxCellsPerAxis], far2[3][kMaxCellsPerAxis];
+    for (int a = 0; a < 3; ++a) {
+      cell_range(a, q[a] - reach, q[a] + reach, first[a], last[a]);
+      for (int index = first[a]; index <= last[a]; ++index) {
+        const double cell_lo = box_lo_[a] + index * cell_size[a];
+        const double cell_hi = cell_lo + cell_size[a];
+        const double g = std::max(std::max(cell_lo - q[a], q[a] - cell_hi), 0.0);
+        const double f = std::max(std::abs(q[a] - cell_lo), std::abs(q[a] - cell_hi));
+        near2[a][index - first[a]] = g * g;
+        far2[a][index - first[a]] = f * f;
       }
     }
-  };
-
-  // Pass 1: count; pass 2: fill the lists (CSR) with each candidate's nearest and farthest
-  // distance to the cell's box.
+    for (int l = first[2]; l <= last[2]; ++l) {
+      const double nz2 = near2[2][l - first[2]], fz2 = far2[2][l - first[2]];
+      for (int j = first[1]; j <= last[1]; ++j) {
+        const double nyz2 = nz2 + near2[1][j - first[1]];
+        if (nyz2 > reach2) continue;
+        const double fyz2 = fz2 + far2[1][j - first[1]];
+        const std::size_t row = static_cast<std::size_t>(n_[0]) *
+                                (static_cast<std::size_t>(j) + static_cast<std::size_t>(n_[1]) * l);
+        for (int i = first[0]; i <= last[0]; ++i) {
+          const double n2 = nyz2 + near2[0][i - first[0]];
+          if (n2 > reach2) continue;
+          visits_.push_back({static_cast<std::uint32_t>(row + i), k, n2,
+                             fyz2 + far2[0][i - first[0]]});
+        }
+      }
+    }
+  }
+  // Pass 2: the visits by cell (a counting sort, so each cell's stay in ascending k).
   cell_count_.assign(cells, 0);
-  for (const auto& q : x) for_each_cell_near(q, [&](std::size_t c, int, int, int) { ++cell_count_[c]; });
+  for (const auto& v : visits_) ++cell_count_[v.cell];
   list_begin_.resize(cells + 1);
   std::uint32_t total = 0;
   for (std::size_t c = 0; c < cells; ++c) {
@@ -204,33 +196,13 @@ void SkeletonRoi::build_grid(const std::vector<Eigen::Vector3f>& x) {
     total += cell_count_[c];
   }
   list_begin_[cells] = total;
-  list_point_.resize(total);
-  list_near_.resize(total);
-  list_far_.resize(total);
+  by_cell_.resize(total);
   std::fill(cell_count_.begin(), cell_count_.end(), 0);
-  for (std::uint32_t k = 0; k < x.size(); ++k) {
-    const Eigen::Vector3f& q = x[k];
-    for_each_cell_near(q, [&](std::size_t c, int i, int j, int l) {
-      const int index[3] = {i, j, l};
-      double near2 = 0.0, far2 = 0.0;
-      for (int a = 0; a < 3; ++a) {
-        const double g = gap(a, index[a], q[a]);
-        const double cell_lo = box_lo_[a] + index[a] * cell_size[a];
-        const double f = std::max(std::abs(q[a] - cell_lo), std::abs(q[a] - (cell_lo + cell_size[a])));
-        near2 += g * g;
-        far2 += f * f;
-      }
-      const std::size_t slot = list_begin_[c] + cell_count_[c]++;
-      list_point_[slot] = k;
-      list_near_[slot] = std::sqrt(near2);
-      list_far_[slot] = std::sqrt(far2);
-    });
-  }
+  for (const auto& v : visits_) by_cell_[list_begin_[v.cell] + cell_count_[v.cell]++] = v;
 
   // Pass 3: keep per cell only the x_k that can be the nearest of one of its points. Every point
   // of the cell is within U = min_k far_k of some x_k, so an x_k with near_k > U + margin never
-  // is; nor is one with near_k > reach. The kept lists are padded to kLanes with points at
-  // infinity.
+  // is; nor is one with near_k > reach.
   cell_begin_.resize(cells + 1);
   cx_.clear();
   cy_.clear();
@@ -243,83 +215,192 @@ void SkeletonRoi::build_grid(const std::vector<Eigen::Vector3f>& x) {
       cell_count_[c] = 0;
       continue;
     }
-    double bound = reach;
-    for (std::uint32_t s = b; s < e; ++s) bound = std::min(bound, list_far_[s] + margin);
+    double far_min2 = by_cell_[b].far2;
+    for (std::uint32_t s = b + 1; s < e; ++s) far_min2 = std::min(far_min2, by_cell_[s].far2);
+    const double bound = std::min(reach, std::sqrt(far_min2) + margin);
+    // near <= bound, squared, with room for the rounding of the squares (1 mm of margin is
+    // already far above it).
+    const double bound2 = bound * bound * (1.0 + 1e-12);
     std::uint32_t kept = 0;
     for (std::uint32_t s = b; s < e; ++s)
-      if (list_near_[s] <= bound) {
-        const Eigen::Vector3f& q = x[list_point_[s]];
-        cx_.push_back(q.x());
-        cy_.push_back(q.y());
-        cz_.push_back(q.z());
-        ck_.push_back(list_point_[s]);  // ascending k within the cell: pass 2 filled them so
+      if (by_cell_[s].near2 <= bound2) {
+        const std::uint32_t k = by_cell_[s].k;
+        cx_.push_back(x[k].x());
+        cy_.push_back(x[k].y());
+        cz_.push_back(x[k].z());
+        ck_.push_back(k);
         ++kept;
       }
     cell_count_[c] = kept;
-    while (cx_.size() % kLanes != 0) {
-      cx_.push_back(kFar);
-      cy_.push_back(kFar);
-      cz_.push_back(kFar);
-      ck_.push_back(0);
-    }
   }
   cell_begin_[cells] = static_cast<std::uint32_t>(cx_.size());
 }
 
+namespace {
+
+// Pass 2 of SkeletonRoi::select(): the points to scan (`scan`, in input order, each with its
+// cell) in runs of one cell, `Lanes` points at a time against the cell's candidates, each
+// broadcast to every lane. A lane computes exactly squared_distance() and keeps the first
+// smallest (candidates ascend in k, and a strict < keeps the earlier): the reference's choice.
+// A group of fewer points than lanes repeats its last point in the spare lanes and ignores
+// them.
+struct ScanInput {
+  const pcl::PointCloud<pcl::PointXYZ>& cloud;
+  const std::uint32_t* scan_point;  // the points to scan, input indices in input order
+  const std::uint32_t* scan_cell;   // and their cells
+  std::size_t scans;
+  const std::uint32_t* cell_begin;  // the grid's candidate lists (SkeletonRoi's members)
+  const std::uint32_t* cell_count;
+  const float* cx;
+  const float* cy;
+  const float* cz;
+  const std::uint32_t* ck;
+  float t2;                         // SkeletonRoi::squared_threshold()
+};
+
+template <class FloatV, class IntV, int Lanes>
+__attribute__((always_inline)) inline void scan_runs(const ScanInput& in, RoiPoints& out) {
+  const auto& cloud = in.cloud;
+  const std::uint32_t* scan_point = in.scan_point;
+  const std::uint32_t* scan_cell = in.scan_cell;
+  const std::size_t scans = in.scans;
+  const float *cx = in.cx, *cy = in.cy, *cz = in.cz;
+  const std::uint32_t* ck = in.ck;
+  std::size_t s = 0;
+  while (s < scans) {
+    const std::uint32_t cell = scan_cell[s];
+    float lx[Lanes], ly[Lanes], lz[Lanes];
+    std::size_t group = 0;
+    while (group < Lanes && s + group < scans && scan_cell[s + group] == cell) {
+      const pcl::PointXYZ& p = cloud[scan_point[s + group]];
+      lx[group] = p.x;
+      ly[group] = p.y;
+      lz[group] = p.z;
+      ++group;
+    }
+    for (std::size_t l = group; l < Lanes; ++l) {
+      lx[l] = lx[group - 1];
+      ly[l] = ly[group - 1];
+      lz[l] = lz[group - 1];
+    }
+    FloatV px, py, pz;
+    std::memcpy(&px, lx, sizeof px);
+    std::memcpy(&py, ly, sizeof py);
+    std::memcpy(&pz, lz, sizeof pz);
+    FloatV best = px - px + kInf;
+    IntV index = IntV{} * 0;
+    const std::uint32_t begin = in.cell_begin[cell];
+    const std::uint32_t end = begin + in.cell_count[cell];
+    for (std::uint32_t c = begin; c < end; ++c) {
+      const FloatV dx = px - cx[c];
+      const FloatV dy = py - cy[c];
+      const FloatV dz = pz - cz[c];
+      const FloatV d = (dx * dx + dy * dy) + dz * dz;
+      const IntV nearer = d < best;
+      best = nearer ? d : best;
+      index = nearer ? IntV{} * 0 + static_cast<std::int32_t>(ck[c]) : index;
+    }
+    for (std::size_t l = 0; l < group; ++l)
+      if (best[l] <= in.t2)
+        keep(cloud[scan_point[s + l]], scan_point[s + l], std::sqrt(best[l]),
+             static_cast<std::uint32_t>(index[l]), out);
+    s += group;
+  }
+}
+
+void scan_runs_sse(const ScanInput& in, RoiPoints& out) { scan_runs<Float4, Int4, 4>(in, out); }
+
+#if defined(__x86_64__) || defined(__i386__)
+using Float8 = float __attribute__((vector_size(32)));
+using Int8 = std::int32_t __attribute__((vector_size(32)));
+// AVX2 without FMA (a fused multiply-add would round differently from the reference), chosen
+// at run time by plexus::use_avx2().
+__attribute__((target("avx2"))) void scan_runs_avx2(const ScanInput& in, RoiPoints& out) {
+  scan_runs<Float8, Int8, 8>(in, out);
+}
+#endif
+
+}  // namespace
+
 void SkeletonRoi::select(const pcl::PointCloud<pcl::PointXYZ>& cloud,
                          const std::vector<Eigen::Vector3f>& x, RoiPoints& out) {
   build_grid(x);
-  start(cloud, out);
-  const float t2 = squared_threshold_;
+  out.points.clear();
+  out.distance.clear();
+  out.nearest.clear();
+  out.index_of.resize(cloud.size());
   const float lo_x = box_lo_.x(), lo_y = box_lo_.y(), lo_z = box_lo_.z();
   const float hi_x = box_hi_.x(), hi_y = box_hi_.y(), hi_z = box_hi_.z();
   const float inv_x = inverse_cell_.x(), inv_y = inverse_cell_.y(), inv_z = inverse_cell_.z();
   const int nx = n_[0], ny = n_[1], nz = n_[2];
-  const float* cx = cx_.data();
-  const float* cy = cy_.data();
-  const float* cz = cz_.data();
-  const std::uint32_t* ck = ck_.data();
+  const std::uint32_t* count = cell_count_.data();
+  // Pass 1, without branches: every index_of -1 (pass 2 sets the kept ones), and the points to
+  // scan, those that are finite, inside the dilated box (else farther than r_ROI from every
+  // x_k on one axis) and in a cell with candidates.
+  scan_point_.resize(cloud.size());
+  scan_cell_.resize(cloud.size());
+  std::size_t scans = 0;
   std::size_t finite_points = 0;
+  std::int32_t* index_of = out.index_of.data();
+#if defined(__SSE2__)
+  // One point as one vector (x, y, z, padding), lanes 0-2 used: the same float operations as
+  // the scalar code below, and a truncation that is defined for any input (NaN, huge).
+  const __m128 lo4 = _mm_setr_ps(lo_x, lo_y, lo_z, 0.0f);
+  const __m128 hi4 = _mm_setr_ps(hi_x, hi_y, hi_z, 0.0f);
+  const __m128 inv4 = _mm_setr_ps(inv_x, inv_y, inv_z, 0.0f);
+  const __m128i top4 = _mm_setr_epi32(nx - 1, ny - 1, nz - 1, 0);
+  const __m128 zero = _mm_setzero_ps();
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    index_of[i] = -1;
+    const __m128 v = _mm_loadu_ps(cloud[i].data);
+    const int finite = _mm_movemask_ps(_mm_cmpeq_ps(_mm_sub_ps(v, v), zero)) & 7;
+    const int inside = _mm_movemask_ps(_mm_and_ps(_mm_cmpge_ps(v, lo4), _mm_cmple_ps(v, hi4))) & 7;
+    __m128i c = _mm_cvttps_epi32(_mm_mul_ps(_mm_sub_ps(v, lo4), inv4));
+    const __m128i over = _mm_cmpgt_epi32(c, top4);
+    c = _mm_or_si128(_mm_andnot_si128(over, c), _mm_and_si128(over, top4));
+    const int ci = _mm_cvtsi128_si32(c);
+    const int cj = _mm_cvtsi128_si32(_mm_shuffle_epi32(c, 1));
+    const int cl = _mm_cvtsi128_si32(_mm_shuffle_epi32(c, 2));
+    // Outside the box the index is garbage: 0 stands in, and the point is not kept.
+    const std::uint32_t cell =
+        inside == 7 ? static_cast<std::uint32_t>(ci + nx * (cj + ny * cl)) : 0u;
+    finite_points += static_cast<std::size_t>(finite == 7);
+    scan_point_[scans] = static_cast<std::uint32_t>(i);
+    scan_cell_[scans] = cell;
+    scans += static_cast<std::size_t>((inside == 7) & (count[cell] > 0));
+  }
+#else
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const pcl::PointXYZ& p = cloud[i];
-    // Branch-free: x − x is 0 for a finite x, NaN otherwise; a NaN fails every comparison.
+    index_of[i] = -1;
+    // x − x is 0 for a finite x, NaN otherwise; a NaN fails every comparison.
     finite_points += static_cast<std::size_t>((p.x - p.x == 0.0f) & (p.y - p.y == 0.0f) &
                                               (p.z - p.z == 0.0f));
-    // Outside the dilated box (or not finite): farther than r_ROI from every x_k on one axis.
     const bool inside = (p.x >= lo_x) & (p.x <= hi_x) & (p.y >= lo_y) & (p.y <= hi_y) &
                         (p.z >= lo_z) & (p.z <= hi_z);
-    if (!inside) continue;
-    const int ci = std::min(nx - 1, static_cast<int>((p.x - lo_x) * inv_x));
-    const int cj = std::min(ny - 1, static_cast<int>((p.y - lo_y) * inv_y));
-    const int cl = std::min(nz - 1, static_cast<int>((p.z - lo_z) * inv_z));
-    const std::size_t cell = static_cast<std::size_t>(ci) +
-                             static_cast<std::size_t>(nx) *
-                                 (static_cast<std::size_t>(cj) + static_cast<std::size_t>(ny) * cl);
-    const std::uint32_t begin = cell_begin_[cell];
-    const std::uint32_t end = cell_begin_[cell + 1];
-    if (begin == end) continue;
-    // One 4-float vector of lanes (GCC/Clang vector extensions: SSE on x86-64, NEON on ARM),
-    // each lane the same scalar expression as squared_distance().
-    const Float4 px = {p.x, p.x, p.x, p.x};
-    const Float4 py = {p.y, p.y, p.y, p.y};
-    const Float4 pz = {p.z, p.z, p.z, p.z};
-    Float4 lanes = {kInf, kInf, kInf, kInf};
-    Int4 index = {0, 0, 0, 0};
-    for (std::uint32_t b = begin; b < end; b += kLanes)
-      lane_min(lanes, index, px, py, pz, cx + b, cy + b, cz + b, ck + b);
-    // The lanes' minimum; of equal ones the smallest k, as the reference's strict < over
-    // ascending k keeps the first (within a lane the candidates ascend in k too).
-    float best = lanes[0];
-    std::uint32_t nearest = static_cast<std::uint32_t>(index[0]);
-    for (std::size_t l = 1; l < kLanes; ++l) {
-      const auto k = static_cast<std::uint32_t>(index[l]);
-      if (lanes[l] < best || (lanes[l] == best && k < nearest)) {
-        best = lanes[l];
-        nearest = k;
-      }
-    }
-    if (best <= t2) keep(p, i, std::sqrt(best), nearest, out);
+    // Outside, the offsets are 0: the conversions below stay defined.
+    const float ox = inside ? (p.x - lo_x) * inv_x : 0.0f;
+    const float oy = inside ? (p.y - lo_y) * inv_y : 0.0f;
+    const float oz = inside ? (p.z - lo_z) * inv_z : 0.0f;
+    const int ci = std::min(nx - 1, static_cast<int>(ox));
+    const int cj = std::min(ny - 1, static_cast<int>(oy));
+    const int cl = std::min(nz - 1, static_cast<int>(oz));
+    const auto cell = static_cast<std::uint32_t>(ci + nx * (cj + ny * cl));
+    scan_point_[scans] = static_cast<std::uint32_t>(i);
+    scan_cell_[scans] = cell;
+    scans += static_cast<std::size_t>(inside & (count[cell] > 0));
   }
+#endif
+  // Pass 2: the candidates of each run of points in one cell.
+  const ScanInput in{cloud,      scan_point_.data(), scan_cell_.data(), scans,
+                     cell_begin_.data(), count,      cx_.data(),        cy_.data(),
+                     cz_.data(), ck_.data(),         squared_threshold_};
+#if defined(__x86_64__) || defined(__i386__)
+  if (plexus::use_avx2())
+    scan_runs_avx2(in, out);
+  else
+#endif
+    scan_runs_sse(in, out);
   out.finite = finite_points;
   finish(out);
 }

@@ -46,12 +46,14 @@ void skeleton_roi_brute_force(const pcl::PointCloud<pcl::PointXYZ>& cloud,
 
 // The fast method. Per call it builds a uniform grid over the x_k's bounding box dilated by
 // r_ROI + margin (margin = 1 mm + 10 ppm of the coordinates, far above float rounding), with
-// cells of r_ROI / 3 (at most 64 per axis). Per cell it lists the x_k that can be the nearest
+// cells of r_ROI / 2 (at most 64 per axis). Per cell it lists the x_k that can be the nearest
 // of one of its points: those whose distance to the cell's box is at most r_ROI + margin and at
 // most U + margin, U = the smallest over x_k of the farthest distance from x_k to the box (every
 // point of the cell is within U of that x_k, so an x_k farther than U is never the nearest).
 // A point outside the dilated box, or in a cell with an empty list, is outside the ROI;
-// otherwise the nearest of its cell's list gives d(p). The squared distances are computed by
+// otherwise the nearest of its cell's list gives d(p): runs of consecutive points in one cell
+// (an organized cloud's neighbouring pixels) are scanned 8 (AVX2, where the CPU has it) or 4
+// at a time, each candidate broadcast to every lane. The squared distances are computed by
 // the same expression as the reference's, so the set is the same and d(p) bitwise the same.
 // The buffers are kept from call to call; one object serves one call at a time.
 class SkeletonRoi {
@@ -76,18 +78,23 @@ class SkeletonRoi {
   float r_roi_;
   float squared_threshold_;
   // The grid: cell (i, j, l) is i + n[0] * (j + n[1] * l); its candidates are
-  // candidates_[cell_begin_[c] .. cell_begin_[c + 1]), padded to a multiple of kLanes with
-  // points at infinity.
+  // c{x,y,z,k}_[cell_begin_[c] .. cell_begin_[c] + cell_count_[c]), ascending in k.
   Eigen::Vector3f box_lo_, box_hi_, inverse_cell_;
   int n_[3] = {0, 0, 0};
   std::vector<std::uint32_t> cell_begin_;
   std::vector<std::uint32_t> cell_count_;
   std::vector<float> cx_, cy_, cz_;
-  std::vector<std::uint32_t> ck_;  // each candidate's k (padding: 0, never the nearest)
-  // Before pruning: per cell the x_k within reach, with their nearest and farthest distance to
-  // the cell's box.
-  std::vector<std::uint32_t> list_begin_, list_point_;
-  std::vector<double> list_near_, list_far_;
+  std::vector<std::uint32_t> ck_;  // each candidate's k
+  // select()'s points to scan: their input index and cell.
+  std::vector<std::uint32_t> scan_point_, scan_cell_;
+  // Before pruning: the (cell, x_k) pairs within reach, with the squared nearest and farthest
+  // distance from x_k to the cell's box; as found, then by cell (list_begin_: CSR offsets).
+  struct Visit {
+    std::uint32_t cell, k;
+    double near2, far2;
+  };
+  std::vector<Visit> visits_, by_cell_;
+  std::vector<std::uint32_t> list_begin_;
 };
 
 }  // namespace plexus::filters

@@ -1,5 +1,6 @@
 // skeleton_roi_test.cpp — eqs. 6–7 of seed 001: the grid method against the brute force, the
 // strict boundary, NaN points, and the stage through StageHarness.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -86,7 +87,11 @@ void expect_same(const RoiPoints& fast, const RoiPoints& brute) {
   }
 }
 
-TEST(SkeletonRoi, GridEqualsBruteForceOnRandomSkeletonsAndClouds) {
+// Both vector paths: AVX2 (where the CPU has it) and the baseline one.
+class SkeletonRoiPaths : public plexus::testing::SimdPaths {};
+INSTANTIATE_TEST_SUITE_P(Lanes, SkeletonRoiPaths, plexus::testing::kSimdPaths);
+
+TEST_P(SkeletonRoiPaths, GridEqualsBruteForceOnRandomSkeletonsAndClouds) {
   std::mt19937 rng(7);
   SkeletonRoi roi(0.4f);
   RoiPoints fast, brute;
@@ -94,7 +99,12 @@ TEST(SkeletonRoi, GridEqualsBruteForceOnRandomSkeletonsAndClouds) {
   for (int trial = 0; trial < 30; ++trial) {
     const auto skeleton = random_skeleton(rng);
     const auto x = skeleton_points(skeleton);
-    const auto cloud = random_cloud(rng, x, 20000);
+    auto cloud = random_cloud(rng, x, 20000);
+    // Half the clouds in x order, as an organized cloud's rows are: long runs of points in
+    // one cell, scanned a whole vector at a time.
+    if (trial % 2 == 1)
+      std::sort(cloud.begin(), cloud.end(),
+                [](const pcl::PointXYZ& a, const pcl::PointXYZ& b) { return a.x < b.x; });
     const float r = (trial % 3 == 0) ? 0.4f : std::uniform_real_distribution<float>(0.02f, 0.9f)(rng);
     SkeletonRoi roi_r(r);
     roi_r.select(cloud, x, fast);

@@ -7,6 +7,8 @@
 #include <limits>
 #include <random>
 
+#include "plexus/cpu.hpp"
+
 namespace plexus::segmenters {
 namespace {
 
@@ -53,39 +55,62 @@ bool trivial_frame(const std::vector<std::uint32_t>& index, int k,
   return true;
 }
 
-// The update step of Alg. 1 and the re-seeding of empty clusters, shared by both methods.
-// `old_distance(j)` is the squared distance of point j to its assigned mean before this update.
-// Returns the largest movement of a mean; `movement[i]` that of mean i.
+}  // namespace
+
+// The sums (and counts) of each mean's points for the update step of Alg. 1, in double, in
+// four banks: point j goes to bank j % 4 and the banks are added up at the end, because
+// neighbouring points are mostly in the same cluster and one bank would make every addition
+// wait for the last. Both methods add the points in increasing j, so their sums are bitwise the same.
+class PointSums {
+ public:
+  explicit PointSums(std::size_t k) : k_(k), banks_(kBanks * 3 * k), count_(kBanks * k) {}
+  void clear() {
+    std::fill(banks_.begin(), banks_.end(), 0.0);
+    std::fill(count_.begin(), count_.end(), 0);
+  }
+  void add(std::size_t j, std::size_t a, float x, float y, float z) {
+    double* s = banks_.data() + (j % kBanks) * 3 * k_ + 3 * a;
+    s[0] += x;
+    s[1] += y;
+    s[2] += z;
+    ++count_[(j % kBanks) * k_ + a];
+  }
+  std::size_t count(std::size_t i) const {
+    return count_[i] + count_[k_ + i] + count_[2 * k_ + i] + count_[3 * k_ + i];
+  }
+  // Coordinate c (0 x, 1 y, 2 z) of mean i's sum.
+  double sum(std::size_t i, std::size_t c) const {
+    const std::size_t at = 3 * i + c;
+    const std::size_t bank = 3 * k_;
+    return (banks_[at] + banks_[bank + at]) + (banks_[2 * bank + at] + banks_[3 * bank + at]);
+  }
+
+ private:
+  static constexpr std::size_t kBanks = 4;
+  std::size_t k_;
+  std::vector<double> banks_;
+  std::vector<std::size_t> count_;
+};
+
+namespace {
+
+// The update step of Alg. 1 from the sums, and the re-seeding of empty clusters, shared by
+// both methods. `old_distance(j)` is the squared distance of point j to its assigned mean
+// before this update. Returns the largest movement of a mean; `movement[i]` that of mean i.
 template <class OldDistance>
 float update_means(const std::vector<float>& x, const std::vector<float>& y,
                    const std::vector<float>& z, std::size_t n,
-                   const std::vector<std::int32_t>& assigned, std::vector<Eigen::Vector3f>& means,
+                   const PointSums& sums, std::vector<Eigen::Vector3f>& means,
                    OldDistance&& old_distance, std::vector<float>& movement, int& reseeded) {
   const std::size_t k = means.size();
-  // Four banks of sums, point j in bank j % 4, added up at the end: neighbouring points are
-  // mostly in the same cluster, and one bank would make every addition wait for the last.
-  constexpr std::size_t kBanks = 4;
-  std::vector<double> banks(kBanks * 3 * k, 0.0);
-  std::vector<std::size_t> count(k, 0);
-  for (std::size_t j = 0; j < n; ++j) {
-    const std::size_t a = static_cast<std::size_t>(assigned[j]);
-    double* s = banks.data() + (j % kBanks) * 3 * k + 3 * a;
-    s[0] += x[j];
-    s[1] += y[j];
-    s[2] += z[j];
-    ++count[a];
-  }
-  std::vector<double> sum(3 * k);
-  for (std::size_t c = 0; c < 3 * k; ++c)
-    sum[c] = (banks[c] + banks[3 * k + c]) + (banks[6 * k + c] + banks[9 * k + c]);
   const std::vector<Eigen::Vector3f> old = means;
   std::vector<std::size_t> taken;
   for (std::size_t i = 0; i < k; ++i) {
-    if (count[i] > 0) {
-      const double c = static_cast<double>(count[i]);
-      means[i] = Eigen::Vector3f(static_cast<float>(sum[3 * i] / c),
-                                 static_cast<float>(sum[3 * i + 1] / c),
-                                 static_cast<float>(sum[3 * i + 2] / c));
+    if (sums.count(i) > 0) {
+      const double c = static_cast<double>(sums.count(i));
+      means[i] = Eigen::Vector3f(static_cast<float>(sums.sum(i, 0) / c),
+                                 static_cast<float>(sums.sum(i, 1) / c),
+                                 static_cast<float>(sums.sum(i, 2) / c));
       continue;
     }
     // Empty: the farthest point from its own mean that no other empty cluster took.
@@ -170,6 +195,7 @@ KMeansOutcome kmeans_reference(const pcl::PointCloud<pcl::PointXYZ>& cloud,
   const std::size_t n = index.size();
   std::vector<std::int32_t> assigned(n);
   std::vector<float> best(n), movement;
+  PointSums sums(means.size());
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     for (std::size_t j = 0; j < n; ++j) {
       float nearest = kInf;
@@ -184,7 +210,10 @@ KMeansOutcome kmeans_reference(const pcl::PointCloud<pcl::PointXYZ>& cloud,
       assigned[j] = a;
       best[j] = nearest;
     }
-    const float moved = update_means(x, y, z, n, assigned, means,
+    sums.clear();
+    for (std::size_t j = 0; j < n; ++j)
+      sums.add(j, static_cast<std::size_t>(assigned[j]), x[j], y[j], z[j]);
+    const float moved = update_means(x, y, z, n, sums, means,
                                      [&](std::size_t j) { return best[j]; }, movement,
                                      outcome.reseeded);
     outcome.iterations = iteration;
@@ -197,34 +226,147 @@ KMeansOutcome kmeans_reference(const pcl::PointCloud<pcl::PointXYZ>& cloud,
 
 ContinuousKMeans::ContinuousKMeans(KMeansOptions options) : options_(options) {}
 
-// Every point against every mean, 4 points at a time; keeps the nearest (ties: the lower
-// index, as the reference's strict <) and the second-nearest distance for the bounds.
-void ContinuousKMeans::full_assignment() {
-  const std::size_t n = index_.size();
-  const std::size_t k = means_.size();
-  for (std::size_t j = 0; j < n; j += 4) {
-    Float4 px, py, pz;
-    std::memcpy(&px, x_.data() + j, sizeof px);
-    std::memcpy(&py, y_.data() + j, sizeof py);
-    std::memcpy(&pz, z_.data() + j, sizeof pz);
-    Float4 best = {kInf, kInf, kInf, kInf};
-    Float4 second = best;
-    Int4 which = {0, 0, 0, 0};
+namespace {
+
+// The nearest mean of each of `Lanes` points at a time against every mean (ties: the lower
+// index, as the reference's strict <), the squared distances to it and to the second nearest.
+// One lane computes exactly the reference's float expression, so the lane width changes the
+// speed only.
+template <class FloatV, class IntV, int Lanes>
+__attribute__((always_inline)) inline void nearest_two_kernel(
+    std::size_t n, const float* x, const float* y, const float* z, const float* mx,
+    const float* my, const float* mz, std::size_t k, std::int32_t* which_out, float* best_out,
+    float* second_out) {
+  for (std::size_t j = 0; j < n; j += Lanes) {
+    FloatV px, py, pz;
+    std::memcpy(&px, x + j, sizeof px);
+    std::memcpy(&py, y + j, sizeof py);
+    std::memcpy(&pz, z + j, sizeof pz);
+    FloatV best = px - px + kInf;
+    FloatV second = best;
+    IntV which = IntV{} * 0;
     for (std::size_t i = 0; i < k; ++i) {
-      const Float4 dx = px - means_[i].x();
-      const Float4 dy = py - means_[i].y();
-      const Float4 dz = pz - means_[i].z();
-      const Float4 d = (dx * dx + dy * dy) + dz * dz;
-      const Int4 nearer = d < best;
+      const FloatV dx = px - mx[i];
+      const FloatV dy = py - my[i];
+      const FloatV dz = pz - mz[i];
+      const FloatV d = (dx * dx + dy * dy) + dz * dz;
+      const IntV nearer = d < best;
       second = nearer ? best : (d < second ? d : second);
-      which = nearer ? Int4{0, 0, 0, 0} + static_cast<std::int32_t>(i) : which;
+      which = nearer ? IntV{} * 0 + static_cast<std::int32_t>(i) : which;
       best = nearer ? d : best;
     }
-    for (std::size_t l = 0; l < 4 && j + l < n; ++l) {
-      assigned_[j + l] = which[l];
-      upper_[j + l] = std::sqrt(best[l]);
-      lower_[j + l] = std::sqrt(second[l]);
-    }
+    std::memcpy(which_out + j, &which, sizeof which);
+    std::memcpy(best_out + j, &best, sizeof best);
+    std::memcpy(second_out + j, &second, sizeof second);
+  }
+}
+
+// One point against every mean, `Lanes` means at a time (`k` a whole number of vectors, the
+// spare means far away): each lane keeps the first nearest and the second nearest of its means
+// by the reference's rule, and the lanes are merged so that `which` is the first nearest over
+// all means and `second` the second smallest distance, as the reference's loop finds them.
+template <class FloatV, class IntV, int Lanes>
+__attribute__((always_inline)) inline void nearest_two_of_one_kernel(
+    float x, float y, float z, const float* mx, const float* my, const float* mz, std::size_t k,
+    std::int32_t& which_out, float& best_out, float& second_out) {
+  const FloatV px = FloatV{} + x, py = FloatV{} + y, pz = FloatV{} + z;
+  FloatV best = FloatV{} + kInf;
+  FloatV second = best;
+  IntV which = IntV{};
+  IntV index;
+  for (int l = 0; l < Lanes; ++l) index[l] = l;
+  for (std::size_t i = 0; i < k; i += Lanes) {
+    FloatV qx, qy, qz;
+    std::memcpy(&qx, mx + i, sizeof qx);
+    std::memcpy(&qy, my + i, sizeof qy);
+    std::memcpy(&qz, mz + i, sizeof qz);
+    const FloatV dx = px - qx;
+    const FloatV dy = py - qy;
+    const FloatV dz = pz - qz;
+    const FloatV d = (dx * dx + dy * dy) + dz * dz;
+    const IntV nearer = d < best;
+    second = nearer ? best : (d < second ? d : second);
+    which = nearer ? index : which;
+    best = nearer ? d : best;
+    index += Lanes;
+  }
+  int win = 0;
+  for (int l = 1; l < Lanes; ++l)
+    if (best[l] < best[win] || (best[l] == best[win] && which[l] < which[win])) win = l;
+  float two = second[win];
+  for (int l = 0; l < Lanes; ++l)
+    if (l != win) two = std::min(two, best[l]);
+  which_out = which[win];
+  best_out = best[win];
+  second_out = two;
+}
+
+void nearest_two_of_one_sse(float x, float y, float z, const float* mx, const float* my,
+                            const float* mz, std::size_t k, std::int32_t& which, float& best,
+                            float& second) {
+  nearest_two_of_one_kernel<Float4, Int4, 4>(x, y, z, mx, my, mz, k, which, best, second);
+}
+
+void nearest_two_sse(std::size_t n, const float* x, const float* y, const float* z,
+                     const float* mx, const float* my, const float* mz, std::size_t k,
+                     std::int32_t* which, float* best, float* second) {
+  nearest_two_kernel<Float4, Int4, 4>(n, x, y, z, mx, my, mz, k, which, best, second);
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+using Float8 = float __attribute__((vector_size(32)));
+using Int8 = std::int32_t __attribute__((vector_size(32)));
+// AVX2 without FMA (a fused multiply-add would round differently from the reference), chosen
+// at run time by plexus::use_avx2().
+__attribute__((target("avx2"))) void nearest_two_avx2(
+    std::size_t n, const float* x, const float* y, const float* z, const float* mx,
+    const float* my, const float* mz, std::size_t k, std::int32_t* which, float* best,
+    float* second) {
+  nearest_two_kernel<Float8, Int8, 8>(n, x, y, z, mx, my, mz, k, which, best, second);
+}
+__attribute__((target("avx2"))) void nearest_two_of_one_avx2(
+    float x, float y, float z, const float* mx, const float* my, const float* mz, std::size_t k,
+    std::int32_t& which, float& best, float& second) {
+  nearest_two_of_one_kernel<Float8, Int8, 8>(x, y, z, mx, my, mz, k, which, best, second);
+}
+#endif
+
+}  // namespace
+
+// The means as SoA, padded to whole vectors of 8 with means so far away that their squared
+// distance to any point is +inf and never the nearest or second nearest.
+void ContinuousKMeans::copy_means() {
+  const std::size_t k = means_.size();
+  const std::size_t padded = (k + 7) / 8 * 8;
+  mx_.assign(padded, 1e30f);
+  my_.assign(padded, 1e30f);
+  mz_.assign(padded, 1e30f);
+  for (std::size_t i = 0; i < k; ++i) {
+    mx_[i] = means_[i].x();
+    my_[i] = means_[i].y();
+    mz_[i] = means_[i].z();
+  }
+}
+
+// Every point against every mean, 8 (AVX2) or 4 points at a time; keeps the nearest and the
+// second-nearest distance for the bounds, and adds each point to its mean's sums.
+void ContinuousKMeans::full_assignment(PointSums& sums) {
+  const std::size_t n = index_.size();
+  const std::size_t k = means_.size();
+  copy_means();
+  // upper_ and lower_ hold the squared distances until the square roots below.
+#if defined(__x86_64__) || defined(__i386__)
+  if (plexus::use_avx2())
+    nearest_two_avx2(n, x_.data(), y_.data(), z_.data(), mx_.data(), my_.data(), mz_.data(), k,
+                     assigned_.data(), upper_.data(), lower_.data());
+  else
+#endif
+    nearest_two_sse(n, x_.data(), y_.data(), z_.data(), mx_.data(), my_.data(), mz_.data(), k,
+                    assigned_.data(), upper_.data(), lower_.data());
+  for (std::size_t j = 0; j < n; ++j) {
+    upper_[j] = std::sqrt(upper_[j]);
+    lower_[j] = std::sqrt(lower_[j]);
+    sums.add(j, static_cast<std::size_t>(assigned_[j]), x_[j], y_[j], z_[j]);
   }
 }
 
@@ -241,18 +383,25 @@ KMeansOutcome ContinuousKMeans::run(const pcl::PointCloud<pcl::PointXYZ>& cloud,
   }
   const std::size_t n = index_.size();
   const std::size_t k = means_.size();
-  const std::size_t padded = (n + 3) / 4 * 4;
+  const std::size_t padded = (n + 7) / 8 * 8;  // whole vectors of 8 lanes
   x_.resize(padded, 0.0f);
   y_.resize(padded, 0.0f);
   z_.resize(padded, 0.0f);
-  assigned_.resize(n);
-  upper_.resize(n);
-  lower_.resize(n);
-  std::vector<float> movement, half_gap(k);
+  assigned_.resize(padded);
+  upper_.resize(padded);
+  lower_.resize(padded);
+  const bool avx2 = plexus::use_avx2();
+  std::vector<float> movement(k, 0.0f), half_gap(k);
   std::vector<Eigen::Vector3f> old;
+  PointSums sums(k);
+  // The bounds' loosening by the previous update: the own mean may be `movement` farther, any
+  // other mean the largest movement among the others nearer (the first iteration has none).
+  std::size_t fastest = 0;
+  float runner_up = 0.0f;
   for (int iteration = 1; iteration <= options_.max_iterations; ++iteration) {
+    sums.clear();
     if (iteration == 1) {
-      full_assignment();
+      full_assignment(sums);
     } else {
       // Hamerly: half the distance from each mean to its nearest other mean.
       for (std::size_t i = 0; i < k; ++i) {
@@ -263,34 +412,43 @@ KMeansOutcome ContinuousKMeans::run(const pcl::PointCloud<pcl::PointXYZ>& cloud,
                                                          means_[i].z(), means_[b]));
         half_gap[i] = 0.5f * std::sqrt(nearest);
       }
+      // One pass per iteration: loosen the point's bounds by the last update, keep its mean
+      // when they prove it, else search, and add the point to its mean's sums.
+      copy_means();
+      const float fastest_movement = movement[fastest];
       for (std::size_t j = 0; j < n; ++j) {
-        const std::int32_t a = assigned_[j];
-        const float bound = std::max(lower_[j], half_gap[a]);
-        if (upper_[j] + kBoundMargin < bound) continue;
-        upper_[j] = std::sqrt(squared_distance(x_[j], y_[j], z_[j], means_[a]));
-        if (upper_[j] + kBoundMargin < bound) continue;
-        // The bounds do not decide: search all means, exactly as the reference does.
-        ++rescanned_;
-        float best = kInf, second = kInf;
-        std::int32_t which = 0;
-        for (std::size_t i = 0; i < k; ++i) {
-          const float d = squared_distance(x_[j], y_[j], z_[j], means_[i]);
-          if (d < best) {
-            second = best;
-            best = d;
-            which = static_cast<std::int32_t>(i);
-          } else if (d < second) {
-            second = d;
+        std::int32_t a = assigned_[j];
+        float upper = upper_[j] + movement[static_cast<std::size_t>(a)];
+        float lower = lower_[j] - (static_cast<std::size_t>(a) == fastest ? runner_up
+                                                                          : fastest_movement);
+        const float bound = std::max(lower, half_gap[static_cast<std::size_t>(a)]);
+        if (upper + kBoundMargin >= bound) {
+          upper = std::sqrt(squared_distance(x_[j], y_[j], z_[j], means_[a]));
+          if (upper + kBoundMargin >= bound) {
+            // The bounds do not decide: search all means, as the reference does.
+            ++rescanned_;
+            float best, second;
+#if defined(__x86_64__) || defined(__i386__)
+            if (avx2)
+              nearest_two_of_one_avx2(x_[j], y_[j], z_[j], mx_.data(), my_.data(), mz_.data(),
+                                      mx_.size(), a, best, second);
+            else
+#endif
+              nearest_two_of_one_sse(x_[j], y_[j], z_[j], mx_.data(), my_.data(), mz_.data(),
+                                     mx_.size(), a, best, second);
+            assigned_[j] = a;
+            upper = std::sqrt(best);
+            lower = std::sqrt(second);
           }
         }
-        assigned_[j] = which;
-        upper_[j] = std::sqrt(best);
-        lower_[j] = std::sqrt(second);
+        upper_[j] = upper;
+        lower_[j] = lower;
+        sums.add(j, static_cast<std::size_t>(a), x_[j], y_[j], z_[j]);
       }
     }
     old = means_;
     const float moved = update_means(
-        x_, y_, z_, n, assigned_, means_,
+        x_, y_, z_, n, sums, means_,
         [&](std::size_t j) {
           return squared_distance(x_[j], y_[j], z_[j], old[static_cast<std::size_t>(assigned_[j])]);
         },
@@ -298,19 +456,12 @@ KMeansOutcome ContinuousKMeans::run(const pcl::PointCloud<pcl::PointXYZ>& cloud,
     outcome.iterations = iteration;
     outcome.converged = moved <= options_.tolerance;
     if (outcome.converged || iteration == options_.max_iterations) break;
-    // The bounds after the means moved: the own mean may be `movement` farther, any other
-    // mean the largest movement among the others nearer.
-    std::size_t fastest = 0;
+    fastest = 0;
     for (std::size_t i = 1; i < k; ++i)
       if (movement[i] > movement[fastest]) fastest = i;
-    float runner_up = 0.0f;
+    runner_up = 0.0f;
     for (std::size_t i = 0; i < k; ++i)
       if (i != fastest) runner_up = std::max(runner_up, movement[i]);
-    for (std::size_t j = 0; j < n; ++j) {
-      const std::size_t a = static_cast<std::size_t>(assigned_[j]);
-      upper_[j] += movement[a];
-      lower_[j] -= (a == fastest) ? runner_up : movement[fastest];
-    }
   }
   for (std::size_t j = 0; j < n; ++j) cluster_of[index_[j]] = assigned_[j];
   return outcome;

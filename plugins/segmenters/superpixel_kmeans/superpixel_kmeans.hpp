@@ -20,9 +20,11 @@
 //
 // kmeans_reference() is the textbook loop; ContinuousKMeans::run() gives the same assignment,
 // means and iteration count bit for bit, faster: the first assignment of a frame is a SIMD pass
-// over the points that also keeps each point's second-nearest distance, and later ones skip a
+// over the points (8 lanes with AVX2 where the CPU has it, else 4) that also keeps each
+// point's second-nearest distance, and later ones skip a
 // point whose bounds prove its mean unchanged (Hamerly, SIAM SDM 2010), with a 0.1 mm safety
-// margin on every bound so that float rounding cannot make a skip wrong.
+// margin on every bound so that float rounding cannot make a skip wrong. Each iteration is one
+// pass over the points: loosen the bounds by the last update, assign, add to the sums.
 #pragma once
 
 #include <cstddef>
@@ -62,6 +64,8 @@ KMeansOutcome kmeans_reference(const pcl::PointCloud<pcl::PointXYZ>& cloud,
                                const KMeansOptions& options, std::vector<Eigen::Vector3f>& means,
                                std::vector<std::int32_t>& cluster_of);
 
+class PointSums;  // superpixel_kmeans.cpp: the update step's sums
+
 // The fast method; keeps the means (and its buffers) from frame to frame.
 class ContinuousKMeans {
  public:
@@ -76,11 +80,13 @@ class ContinuousKMeans {
   std::size_t rescanned() const { return rescanned_; }
 
  private:
-  void full_assignment();
+  void full_assignment(PointSums& sums);
+  void copy_means();
   KMeansOptions options_;
   std::vector<Eigen::Vector3f> means_;
   std::vector<std::uint32_t> index_;   // the finite points' indices in the cloud
   std::vector<float> x_, y_, z_;       // and their coordinates (SoA)
+  std::vector<float> mx_, my_, mz_;    // the means' coordinates (SoA, padded to 8)
   std::vector<std::int32_t> assigned_;
   std::vector<float> upper_, lower_;   // Hamerly's bounds, metres
   std::size_t rescanned_ = 0;

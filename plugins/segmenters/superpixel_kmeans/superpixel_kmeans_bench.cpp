@@ -1,5 +1,6 @@
-// superpixel_kmeans_bench.cpp — continuous k-means (k = 30) on the ROI of the skeleton_roi bench
-// scene, the bounded loop against the textbook one, per frame of a moving arm.
+// superpixel_kmeans_bench.cpp — continuous k-means (k = 60, as pipelines/baxter.yaml has it) on
+// the ROI of the skeleton_roi bench scene, the bounded loop against the textbook one, per frame
+// of a moving arm.
 //
 //   build/bench/superpixel_kmeans_bench   # the BM_ lines, then the medians and their ratio
 #include <algorithm>
@@ -39,7 +40,12 @@ const Frames& frames() {
   return f;
 }
 
-KMeansOptions defaults() { return KMeansOptions{}; }  // k 30, 10 iterations, 1 mm
+// pipelines/baxter.yaml's: k 60; 10 iterations and 1 mm, the stage's defaults.
+KMeansOptions defaults() {
+  KMeansOptions options;
+  options.k = 60;
+  return options;
+}
 
 // One steady-state frame: means inherited from the frame before.
 void BM_KMeansFastFrame(benchmark::State& state) {

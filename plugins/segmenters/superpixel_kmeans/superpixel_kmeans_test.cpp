@@ -44,8 +44,12 @@ bool same_means(const std::vector<Eigen::Vector3f>& a, const std::vector<Eigen::
   return true;
 }
 
-TEST(SuperpixelKMeans, FastEqualsTheTextbookLoopFrameAfterFrame) {
-  for (int k : {1, 5, 30}) {
+// Both vector paths: AVX2 (where the CPU has it) and the baseline one.
+class SuperpixelKMeansPaths : public plexus::testing::SimdPaths {};
+INSTANTIATE_TEST_SUITE_P(Lanes, SuperpixelKMeansPaths, plexus::testing::kSimdPaths);
+
+TEST_P(SuperpixelKMeansPaths, FastEqualsTheTextbookLoopFrameAfterFrame) {
+  for (int k : {1, 5, 13, 30, 60}) {  // the means padded to whole vectors, or not
     std::mt19937 rng(static_cast<unsigned>(11 + k));
     KMeansOptions options;
     options.k = k;

@@ -16,6 +16,10 @@
 //     EXPECT_EQ(plexus::testing::file_names(out / "clouds").size(), 3u);
 //   }
 //
+//   class RoiPaths : public plexus::testing::SimdPaths {};   // both vector paths of a loop
+//   INSTANTIATE_TEST_SUITE_P(Lanes, RoiPaths, plexus::testing::kSimdPaths);
+//   TEST_P(RoiPaths, EqualsTheReference) { ... }
+//
 //   TEST(VoxelGrid, RefusesANegativeLeaf) {
 //     EXPECT_NE(plexus::testing::params_error("voxel_grid", "{leaf: -1}").find("leaf"),
 //               std::string::npos);
@@ -79,6 +83,15 @@ class ScratchDir {
 };
 
 // The names of the entries of `dir`, sorted.
+// A parameterized fixture that runs its tests on the AVX2 path of plexus::use_avx2() (where the
+// CPU has it) and on the baseline path (PLEXUS_NO_AVX2=1), the variable restored after.
+class SimdPaths : public ::testing::TestWithParam<const char*> {
+ protected:
+  void SetUp() override { ::setenv("PLEXUS_NO_AVX2", GetParam(), 1); }
+  void TearDown() override { ::unsetenv("PLEXUS_NO_AVX2"); }
+};
+inline const auto kSimdPaths = ::testing::Values("0", "1");
+
 inline std::vector<std::string> file_names(const std::filesystem::path& dir) {
   std::vector<std::string> names;
   for (const auto& entry : std::filesystem::directory_iterator(dir))
