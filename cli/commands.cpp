@@ -311,7 +311,8 @@ int graph_command(const GlobalOptions& global, const std::vector<std::string>& r
   static const char* help =
       "usage: plexus graph PIPELINE [--set STAGE.PARAM=VALUE]...\n\n"
       "Prints the validated pipeline as a Graphviz DOT graph: one node per stage (id and type),\n"
-      "one edge per connection labelled with the ports and their type.\n"
+      "one edge per connection labelled with the ports and their type; optional inputs are\n"
+      "dotted, feedback edges (STAGE.PORT@previous: the previous tick's value) dashed.\n"
       "  plexus graph pipelines/lola.yaml | dot -Tpng -o lola.png\n";
   Args args(raw, help);
   if (args.wants_help()) {
@@ -342,9 +343,15 @@ int graph_command(const GlobalOptions& global, const std::vector<std::string>& r
       const auto& from = pipeline->stages[s.inputs[i]->stage];
       const auto& out = from.type->contract.outputs[s.inputs[i]->port];
       const auto& in = s.type->contract.inputs[i];
-      dot << "  " << quote(from.id) << " -> " << quote(s.id)
-          << " [label=" << quote(out.name + " → " + in.name + "\n" + out.type)
-          << (in.required ? "" : ", style=dashed") << "];\n";
+      // A feedback edge (the previous tick's value) is dashed and does not rank its ends;
+      // an optional input within the tick is dotted.
+      const bool feedback = s.inputs[i]->previous_tick;
+      dot << "  " << quote(from.id) << " -> " << quote(s.id) << " [label="
+          << quote(out.name + " → " + in.name + "\n" + out.type +
+                   (feedback ? "\n(previous tick)" : ""))
+          << (feedback ? ", style=dashed, constraint=false"
+                       : in.required ? "" : ", style=dotted")
+          << "];\n";
     }
   dot << "}\n";
   std::cout << dot.str();

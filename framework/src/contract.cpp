@@ -344,8 +344,12 @@ StageContract ContractBuilder::build() const {
   unique(contract_.inputs, "inputs");
   unique(contract_.outputs, "outputs");
   unique(contract_.params, "parameters");
-  if (contract_.kind == StageKind::source && !contract_.inputs.empty())
-    throw std::logic_error(who + "a source has no inputs");
+  if (contract_.kind == StageKind::source)
+    for (const auto& in : contract_.inputs)
+      if (in.required)
+        throw std::logic_error(who + "input '" + in.name + "' is required, but a source's "
+                               "inputs are fed from the previous tick (feedback edges), empty "
+                               "on the first: declare it optional_input");
   check_properties(who);
   for (const auto& p : contract_.params) {
     const std::string pw = who + "parameter '" + p.name + "': ";

@@ -27,7 +27,9 @@ class TickContext final : public StageContext {
               const std::optional<double>& tick_stamp)
       : stage_(stage), results_(results), tick_stamp_(tick_stamp),
         inputs_(stage.type->contract.inputs.size()),
-        outputs_(stage.type->contract.outputs.size()) {}
+        outputs_(stage.type->contract.outputs.size()),
+        previous_(stage.type->contract.outputs.size()),
+        feeds_back_(stage.type->contract.outputs.size(), false) {}
 
   std::int64_t frame() const override { return frame_; }
   const std::string& stage_id() const override { return stage_.id; }
@@ -80,13 +82,25 @@ class TickContext final : public StageContext {
                            port + "', which its contract does not declare");
   }
 
+  // Starts a tick: the last tick's outputs that feed a feedback edge become previous().
   void begin_tick(std::int64_t frame) {
     frame_ = frame;
     ended_ = false;
     stamp_.reset();
+    for (std::size_t p = 0; p < outputs_.size(); ++p)
+      if (feeds_back_[p]) previous_[p] = std::move(outputs_[p]);
     std::fill(outputs_.begin(), outputs_.end(), nullptr);
     std::fill(inputs_.begin(), inputs_.end(), nullptr);
   }
+  // Drops every value it holds (the end of the run).
+  void release() {
+    begin_tick(0);
+    std::fill(previous_.begin(), previous_.end(), nullptr);
+  }
+  void feeds_back(std::size_t port) {
+    feeds_back_[port] = true;
+  }
+  const std::shared_ptr<const void>& previous(std::size_t port) const { return previous_[port]; }
   bool ended() const { return ended_; }
   const std::optional<double>& stamp() const { return stamp_; }
   const std::shared_ptr<const void>& produced(std::size_t port) const { return outputs_[port]; }
@@ -101,6 +115,8 @@ class TickContext final : public StageContext {
   std::optional<double> stamp_;
   std::vector<std::shared_ptr<const void>> inputs_;
   std::vector<std::shared_ptr<const void>> outputs_;
+  std::vector<std::shared_ptr<const void>> previous_;  // the last tick's, where feeds_back_
+  std::vector<bool> feeds_back_;                       // per output: read @previous
   std::int64_t frame_ = 0;
   bool ended_ = false;
 };
@@ -150,6 +166,8 @@ struct Executor::Impl {
   std::vector<std::size_t> sources, others;
   std::optional<std::size_t> clock;     // the `clock:` source, run before the other sources
   std::optional<double> tick_stamp;     // its stamp this tick, which every stage sees
+  // With a clock, a source other than it that ended its stream: empty from then on.
+  std::vector<std::optional<std::int64_t>> ended_at;
   std::vector<bool> finished;
 
   std::string where(std::size_t i, std::int64_t frame) const {
@@ -171,12 +189,20 @@ struct Executor::Impl {
     TickContext& ctx = *contexts[i];
     for (std::size_t p = 0; p < s.inputs.size(); ++p) {
       if (!s.inputs[p]) continue;
-      const auto& value = contexts[s.inputs[p]->stage]->produced(s.inputs[p]->port);
+      const Connection& c = *s.inputs[p];
+      if (c.previous_tick) {  // optional by validation: empty on the first tick
+        ctx.set_input(p, contexts[c.stage]->previous(c.port));
+        continue;
+      }
+      const auto& value = contexts[c.stage]->produced(c.port);
       if (!value && s.type->contract.inputs[p].required) {
-        const auto& from = pipeline.stages[s.inputs[p]->stage];
+        const auto& from = pipeline.stages[c.stage];
         message = where(i, frame) + ": required input '" + s.type->contract.inputs[p].name +
                   "' is empty: stage '" + from.id + "' produced no '" +
-                  from.type->contract.outputs[s.inputs[p]->port].name + "' on this frame";
+                  from.type->contract.outputs[c.port].name + "' on this frame" +
+                  (ended_at[c.stage] ? " (its stream ended at frame " +
+                                           std::to_string(*ended_at[c.stage]) + ")"
+                                     : std::string());
         return Outcome::failed;
       }
       ctx.set_input(p, value);
@@ -197,10 +223,16 @@ struct Executor::Impl {
   }
 
   // Tick phase 1: the clock source first, when the pipeline names one (its stamp is the
-  // tick's), then the other sources side by side. Returns whether one ended its stream, in
-  // which case the frame does not exist.
+  // tick's), then the other sources side by side. Returns whether the run ends: without a
+  // clock when any source ended its stream, with one when the clock did (the frame does not
+  // exist); another source that ends is empty from then on, and counts the ticks it missed.
   bool run_sources(Tick& tick, internal::ThreadPool* pool) {
     auto run_one = [&](std::size_t i) {
+      if (ended_at[i]) {
+        tick.outcome[i] = Outcome::ran;  // ran dry: its outputs stay empty
+        reports[i].results.count("ticks_after_end");
+        return;
+      }
       tick.outcome[i] = run_stage(i, tick.frame, tick.message[i]);
     };
     std::vector<std::size_t> rest = sources;
@@ -228,7 +260,16 @@ struct Executor::Impl {
       for (auto i : rest) run_one(i);
     }
     bool ended = false;
-    for (auto i : sources) ended = ended || contexts[i]->ended();
+    for (auto i : sources) {
+      if (!contexts[i]->ended()) continue;
+      if (!clock) {
+        ended = true;
+        continue;
+      }
+      ended_at[i] = tick.frame;
+      reports[i].results.set("stream_ended_at_frame", static_cast<double>(tick.frame));
+      reports[i].results.count("ticks_after_end");
+    }
     return ended;
   }
 
@@ -333,7 +374,7 @@ Executor::Executor(const ValidatedPipeline& pipeline, const PluginRegistry& regi
     m.reports[i].type = s.type->contract.name;
     std::set<std::size_t> ups;
     for (const auto& c : s.inputs)
-      if (c) ups.insert(c->stage);
+      if (c && !c->previous_tick) ups.insert(c->stage);
     for (auto u : ups) m.downstream[u].push_back(i);
     m.upstream_count[i] = ups.size();
     (s.type->contract.kind == StageKind::source ? m.sources : m.others).push_back(i);
@@ -360,6 +401,10 @@ Executor::Executor(const ValidatedPipeline& pipeline, const PluginRegistry& regi
     if (m.instances.size() == i) m.instances.push_back(nullptr);
     m.contexts.push_back(std::make_unique<TickContext>(s, m.reports[i].results, m.tick_stamp));
   }
+  m.ended_at.assign(n, std::nullopt);
+  for (const auto& s : m.pipeline.stages)
+    for (const auto& c : s.inputs)
+      if (c && c->previous_tick) m.contexts[c->stage]->feeds_back(c->port);
   if (!d.ok()) {
     // Close what was opened before reporting.
     RunReport ignored;
@@ -430,7 +475,7 @@ RunReport Executor::run(const RunOptions& options) {
     if (options.on_error) options.on_error(report.failure);
   }
   // Values of the last tick are released before the stages finish.
-  for (auto& c : m.contexts) c->begin_tick(0);
+  for (auto& c : m.contexts) c->release();
   m.finish_all(report, options);
   report.stages = m.reports;
   return report;

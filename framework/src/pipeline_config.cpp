@@ -153,16 +153,30 @@ void parse_inputs(const RawValue& v, StageConfig& s, Diagnostics& d) {
     InputSetting in;
     in.where = value.where;
     in.key_where = key.where;
-    const auto dot = value.kind == RawValue::Kind::scalar ? value.scalar.find('.')
-                                                           : std::string::npos;
-    if (dot == std::string::npos || dot == 0 || dot + 1 == value.scalar.size()) {
+    std::string text = value.kind == RawValue::Kind::scalar ? value.scalar : std::string();
+    const auto at = text.find('@');
+    if (at != std::string::npos) {
+      const std::string suffix = text.substr(at + 1);
+      if (suffix != kPreviousTick) {
+        d.error(value.where, "stage '" + s.id + "': input '" + key.scalar + "': unknown '@" +
+                                 suffix + "' in " + value.describe() + "; the one suffix is @" +
+                                 kPreviousTick + " (the output of the previous tick, a "
+                                 "feedback edge: STAGE.PORT@" + kPreviousTick + ")");
+        continue;
+      }
+      in.previous_tick = true;
+      text.resize(at);
+    }
+    const auto dot = text.find('.');
+    if (dot == std::string::npos || dot == 0 || dot + 1 == text.size()) {
       d.error(value.where, "stage '" + s.id + "': input '" + key.scalar +
-                               "' must name an output as STAGE.PORT (e.g. source.cloud), not " +
+                               "' must name an output as STAGE.PORT (e.g. source.cloud), or "
+                               "STAGE.PORT@previous for the previous tick's, not " +
                                value.describe());
       continue;
     }
-    in.stage = value.scalar.substr(0, dot);
-    in.port = value.scalar.substr(dot + 1);
+    in.stage = text.substr(0, dot);
+    in.port = text.substr(dot + 1);
     s.inputs[key.scalar] = in;
   }
 }

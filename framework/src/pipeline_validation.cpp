@@ -470,12 +470,27 @@ class PipelineValidator {
                                                                list_of(port_names)));
           continue;
         }
-        if (auto c = connect(s, port, *spec, in, all_ids)) {
-          const std::size_t i = std::size_t(spec - contract.inputs.data());
-          nodes_[n].inputs[i] = c;
-          nodes_[n].input_where[i] = in.where;
-          nodes_[n].upstream.insert(c->stage);
+        auto c = connect(s, port, *spec, in, all_ids);
+        if (!c) continue;
+        const std::string written = in.stage + "." + in.port;
+        if (c->previous_tick && spec->required) {
+          d_.error(in.where, who_of(s) + ": input '" + port + "' reads '" + written + "@" +
+                                 kPreviousTick + "', the previous tick's, which is empty on "
+                                 "the first tick, but '" + port + "' is a required input; a "
+                                 "feedback edge feeds an optional input");
+          continue;
         }
+        if (!c->previous_tick && contract.kind == StageKind::source) {
+          d_.error(in.where, who_of(s) + ": input '" + port + "' reads '" + written +
+                                 "' within the tick, but the sources run first in a tick; a "
+                                 "source reads another stage's output from the previous tick: "
+                                 "write '" + written + "@" + kPreviousTick + "'");
+          continue;
+        }
+        const std::size_t i = std::size_t(spec - contract.inputs.data());
+        nodes_[n].inputs[i] = c;
+        nodes_[n].input_where[i] = in.where;
+        if (!c->previous_tick) nodes_[n].upstream.insert(c->stage);
       }
       for (std::size_t i = 0; i < contract.inputs.size(); ++i) {
         const PortSpec& p = contract.inputs[i];
@@ -532,8 +547,8 @@ class PipelineValidator {
                              "' " + condition_text(produced->only_when));
       return std::nullopt;
     }
-    return Connection{from_node->second,
-                      std::size_t(produced - from_contract.outputs.data())};
+    return Connection{from_node->second, std::size_t(produced - from_contract.outputs.data()),
+                      in.previous_tick};
   }
 
   // Phase 3: topological order (Kahn; ties in the order written), or the cycle that stops it.
@@ -578,7 +593,10 @@ class PipelineValidator {
         std::string text;
         for (auto c : cycle) text += config_of(c).id + " -> ";
         text += config_of(cycle.front()).id;
-        d_.error(config_of(cycle.front()).where, "the stages form a cycle: " + text);
+        d_.error(config_of(cycle.front()).where,
+                 "the stages form a cycle: " + text + " (a stage that should read an output " +
+                     "of the previous tick reads it as STAGE.PORT@" + kPreviousTick +
+                     ", a feedback edge)");
         return;
       }
       walk.push_back(prev);
@@ -613,7 +631,7 @@ class PipelineValidator {
         const StageContract& contract = contract_of(n);
         const PortSpec* in = contract.find_input(prop.value);
         const auto& c = nodes_[n].inputs[std::size_t(in - contract.inputs.data())];
-        if (!c) return std::nullopt;
+        if (!c || c->previous_tick) return std::nullopt;  // last tick's: known at run time
         const PortProperties& up = known[c->stage][c->port];
         auto it = up.find(prop.input_property);
         if (it == up.end()) return std::nullopt;
@@ -637,7 +655,7 @@ class PipelineValidator {
     auto upstream_property = [&](std::size_t input,
                                  const std::string& name) -> const KnownProperty* {
       const auto& c = nodes_[n].inputs[input];
-      if (!c) return nullptr;
+      if (!c || c->previous_tick) return nullptr;  // the previous tick's: known at run time
       auto it = known[c->stage][c->port].find(name);
       return it == known[c->stage][c->port].end() ? nullptr : &it->second;
     };
@@ -737,7 +755,9 @@ std::string ValidatedPipeline::resolved_yaml() const {
       any = true;
       const auto& from = stages[s.inputs[i]->stage];
       y << "      " << s.type->contract.inputs[i].name << ": " << from.id << "."
-        << from.type->contract.outputs[s.inputs[i]->port].name << "\n";
+        << from.type->contract.outputs[s.inputs[i]->port].name
+        << (s.inputs[i]->previous_tick ? std::string("@") + kPreviousTick : std::string())
+        << "\n";
     }
   }
   for (const auto& s : config.stages)

@@ -275,7 +275,7 @@ TEST_F(CliTest, PluginsListsLibrariesAndWarnsAboutFailures) {
   ASSERT_NE(test_stages, nullptr) << r.out;
   EXPECT_EQ((*test_stages)["version"], plexus::project_version());
   EXPECT_EQ((*test_stages)["port_types"][0], "TestValue");
-  EXPECT_EQ((*test_stages)["stages"].size(), 16u);
+  EXPECT_EQ((*test_stages)["stages"].size(), 17u);
   EXPECT_EQ(j["failures"].size(), 4u);
   EXPECT_NE(r.err.find("warning: "), std::string::npos);
   EXPECT_NE(r.err.find("refused: stage type 'accumulate' is already provided by"),
@@ -308,8 +308,32 @@ TEST_F(CliTest, GraphPrintsDotWithTypedPortLabels) {
   EXPECT_NE(r.out.find("\"a\" [label=\"a\naccumulate (filter)\"];"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"source\" -> \"a\" [label=\"value → value\nTestValue\"];"),
             std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("\"b\" -> \"ab\" [label=\"value → b\nTestValue\", style=dashed];"),
+  EXPECT_NE(r.out.find("\"b\" -> \"ab\" [label=\"value → b\nTestValue\", style=dotted];"),
             std::string::npos) << r.out;
+}
+
+TEST_F(CliTest, GraphDrawsAFeedbackEdgeDashedAndRunFollowsIt) {
+  const fs::path loop = write("loop.yaml",
+                              "pipeline: loop\n"
+                              "stages:\n"
+                              "  sim: { use: echo_source, params: { count: 4 },\n"
+                              "         inputs: { command: ctrl.value@previous } }\n"
+                              "  ctrl: { use: accumulate, inputs: { value: sim.value } }\n"
+                              "  out: { use: text_sink, params: { path: sim.txt }, inputs: { value: sim.value } }\n");
+  auto r = plexus_t({"graph", loop.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"ctrl\" -> \"sim\" [label=\"value → command\nTestValue\n(previous "
+                       "tick)\", style=dashed, constraint=false];"),
+            std::string::npos) << r.out;
+  const fs::path out = dir_ / "loop";
+  auto run = plexus_t({"run", loop.string(), "--out", out.string(), "--quiet"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  // sim_k = ctrl_{k-1} + 1, ctrl_k = ctrl_{k-1} + sim_k: 1, 2, 4, 8.
+  EXPECT_EQ(slurp(out / "sim.txt"),
+            "frame 0: 1\nframe 1: 2\nframe 2: 4\nframe 3: 8\n");
+  EXPECT_NE(slurp(out / "pipeline.resolved.yaml")
+                .find("command: ctrl.value@previous"),
+            std::string::npos);
 }
 
 TEST_F(CliTest, CompareScoresAndTimesEachBranch) {

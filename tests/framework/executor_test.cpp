@@ -342,6 +342,70 @@ TEST(Executor, AClockThatSetsNoStampIsAPluginBugAndTheOtherSourcesSkip) {
   EXPECT_EQ(stage(report, "joints").ms.count(), 0u) << "the other sources ran without a stamp";
 }
 
+// A closed loop: the plant (a source) takes the controller's command of the previous tick.
+// sim_k = ctrl_{k-1} + 1 and ctrl_k = ctrl_{k-1} + 2 sim_k, so sim_k = 3^k.
+const char* kClosedLoop =
+    "pipeline: loop\n"
+    "stages:\n"
+    "  sim: { use: echo_source, params: { count: 8 }, inputs: { command: ctrl.value@previous } }\n"
+    "  ctrl: { use: accumulate, params: { gain: 2, delay_ms: 1 }, inputs: { value: sim.value } }\n"
+    "  self: { use: add, inputs: { a: sim.value, b: self.sum@previous } }\n"
+    "  out: { use: text_sink, params: { path: sim.txt }, inputs: { value: sim.value } }\n"
+    "  sum: { use: text_sink, params: { path: self.txt }, inputs: { value: self.sum } }\n";
+
+TEST(Executor, AFeedbackEdgeReadsThePreviousTicksOutputAndIsEmptyOnTheFirst) {
+  std::map<int, std::string> outputs;
+  for (int threads : {1, 2, 8}) {
+    TempDir dir;
+    RunOptions options;
+    options.threads = threads;
+    const auto report = run(build(kClosedLoop, dir.path()), options);
+    ASSERT_TRUE(report.failure.empty()) << report.failure;
+    EXPECT_EQ(report.frames, 8);
+    outputs[threads] = read_file(dir.path() / "sim.txt") + read_file(dir.path() / "self.txt");
+  }
+  EXPECT_EQ(outputs[1].substr(0, outputs[1].find("frame 4")),
+            "frame 0: 1\nframe 1: 3\nframe 2: 9\nframe 3: 27\n");
+  // A stage reading its own previous output: the running sum of 3^k.
+  EXPECT_NE(outputs[1].find("frame 3: 40\n"), std::string::npos) << outputs[1];
+  EXPECT_EQ(outputs[1], outputs[2]);
+  EXPECT_EQ(outputs[1], outputs[8]);
+}
+
+// With a clock, only the clock's end ends the run; a source that runs dry is empty from then
+// on, and says when it ended.
+TEST(Executor, WithAClockASourceThatRunsDryIsEmptyFromThenOn) {
+  TempDir dir;
+  const auto report = run(build("pipeline: p\nclock: camera\n"
+                                "stages:\n"
+                                "  camera: { use: counter_source, params: { count: 6, stamp_ms: 10 } }\n"
+                                "  short: { use: counter_source, params: { count: 2, start: 100 } }\n"
+                                "  add: { use: add, inputs: { a: camera.value, b: short.value } }\n"
+                                "  out: { use: text_sink, inputs: { value: add.sum } }\n",
+                                dir.path()));
+  ASSERT_TRUE(report.failure.empty()) << report.failure;
+  EXPECT_EQ(report.frames, 6);
+  EXPECT_TRUE(report.end_of_stream);
+  EXPECT_EQ(stage(report, "add").results.counters().at("with_b"), 2);
+  EXPECT_EQ(stage(report, "add").results.counters().at("without_b"), 4);
+  const auto& ended = stage(report, "short").results;
+  EXPECT_EQ(ended.counters().at("ticks_after_end"), 4);
+  EXPECT_EQ(std::get<double>(ended.summaries().at("stream_ended_at_frame")), 2.0);
+  EXPECT_EQ(stage(report, "short").ms.count(), 3u) << "not run again after its end";
+
+  // A required input from it fails, saying why.
+  TempDir dir2;
+  const auto failed = run(build("pipeline: p\nclock: camera\n"
+                                "stages:\n"
+                                "  camera: { use: counter_source, params: { count: 6, stamp_ms: 10 } }\n"
+                                "  short: { use: counter_source, params: { count: 2 } }\n"
+                                "  add: { use: add, inputs: { a: short.value, b: camera.value } }\n",
+                                dir2.path()));
+  EXPECT_NE(failed.failure.find("required input 'a' is empty: stage 'short' produced no 'value' "
+                                "on this frame (its stream ended at frame 2)"),
+            std::string::npos) << failed.failure;
+}
+
 TEST(Percentile, InterpolatesBetweenRanks) {
   EXPECT_EQ(percentile({}, 50), 0.0);
   EXPECT_DOUBLE_EQ(percentile({3, 1, 2}, 50), 2.0);

@@ -154,6 +154,55 @@ TEST(Validation, CyclesAreNamedStageByStage) {
   EXPECT_EQ(m.find("sink"), std::string::npos) << m;
 }
 
+TEST(Validation, AFeedbackEdgeClosesNoCycleAndOrdersNothing) {
+  // The cycle above with its back edge read from the previous tick.
+  auto c = check(std::string(kHeader) +
+                 "  src: { use: counter_source }\n"
+                 "  x: { use: add, inputs: { a: src.value, b: z.sum@previous } }\n"
+                 "  y: { use: add, inputs: { a: x.sum } }\n"
+                 "  z: { use: add, inputs: { a: y.sum } }\n");
+  ASSERT_TRUE(c.diagnostics.ok()) << c.diagnostics.text();
+  ASSERT_EQ(c.pipeline.stages.size(), 4u);
+  EXPECT_EQ(c.pipeline.stages[1].id, "x");
+  EXPECT_EQ(c.pipeline.stages[3].id, "z");
+  ASSERT_TRUE(c.pipeline.stages[1].inputs[1]);
+  EXPECT_TRUE(c.pipeline.stages[1].inputs[1]->previous_tick);
+  EXPECT_EQ(c.pipeline.stages[1].inputs[1]->stage, 3u);
+  EXPECT_FALSE(c.pipeline.stages[1].inputs[0]->previous_tick);
+  EXPECT_NE(c.pipeline.resolved_yaml().find("b: z.sum@previous\n"), std::string::npos)
+      << c.pipeline.resolved_yaml();
+  // The cycle's message says how to write one.
+  auto cycle = check(std::string(kHeader) +
+                     "  src: { use: counter_source }\n"
+                     "  x: { use: add, inputs: { a: src.value, b: x.sum } }\n");
+  ASSERT_EQ(cycle.diagnostics.items().size(), 1u) << cycle.diagnostics.text();
+  EXPECT_NE(cycle.diagnostics.text().find("the stages form a cycle: x -> x (a stage that should "
+                                          "read an output of the previous tick reads it as "
+                                          "STAGE.PORT@previous"),
+            std::string::npos) << cycle.diagnostics.text();
+}
+
+TEST(Validation, FeedbackEdgesFeedOptionalInputsAndSourcesReadOnlyThem) {
+  auto c = check(std::string(kHeader) +
+                 "  src: { use: counter_source }\n"
+                 "  x: { use: add, inputs: { a: x.sum@previous } }\n"
+                 "  sim: { use: echo_source, inputs: { command: x.sum } }\n"
+                 "  y: { use: add, inputs: { a: src.value, b: x.sum@prev } }\n");
+  const std::string t = c.diagnostics.text();
+  EXPECT_NE(t.find("p.yaml:4:31: error: stage 'x' (add): input 'a' reads 'x.sum@previous', the "
+                   "previous tick's, which is empty on the first tick, but 'a' is a required "
+                   "input"),
+            std::string::npos) << t;
+  EXPECT_NE(t.find("p.yaml:5:47: error: stage 'sim' (echo_source): input 'command' reads 'x.sum' "
+                   "within the tick, but the sources run first in a tick; a source reads another "
+                   "stage's output from the previous tick: write 'x.sum@previous'"),
+            std::string::npos) << t;
+  EXPECT_NE(t.find("p.yaml:6:45: error: stage 'y': input 'b': unknown '@prev' in 'x.sum@prev'; "
+                   "the one suffix is @previous"),
+            std::string::npos) << t;
+  EXPECT_EQ(c.diagnostics.items().size(), 3u) << t;
+}
+
 TEST(Validation, InputsFromDisabledStagesAreErrorsAndDisabledStagesAreDropped) {
   auto c = check(std::string(kHeader) +
                  "  src: { use: counter_source }\n"

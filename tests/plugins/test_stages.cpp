@@ -71,6 +71,28 @@ class TickStampSource final : public plexus::Stage {
   }
 };
 
+// A simulated plant: a source that takes a command from the previous tick.
+class EchoSource final : public plexus::Stage {
+ public:
+  static plexus::StageContract contract() {
+    return ContractBuilder("echo_source", StageKind::source)
+        .doc("Emits the previous tick's command + 1 (1 on the first tick) for `count` frames.")
+        .optional_input<TestValue>("command", "the command, read from the previous tick")
+        .output<TestValue>("value", "command + 1")
+        .param(ParamSpec::integer("count", 10).at_least(0).doc("frames before the end"))
+        .build();
+  }
+  void configure(const plexus::Params& p) override { count_ = p.integer("count"); }
+  void process(plexus::StageContext& ctx) override {
+    if (ctx.frame() >= count_) return ctx.end_of_stream();
+    const auto command = ctx.input<TestValue>("command");
+    ctx.output("value", TestValue{(command ? command->value : 0) + 1});
+  }
+
+ private:
+  std::int64_t count_ = 0;
+};
+
 class Accumulate final : public plexus::Stage {
  public:
   static plexus::StageContract contract() {
@@ -392,7 +414,7 @@ class TextSink final : public plexus::Stage {
 
 plexus::PluginManifest manifest() {
   plexus::PluginManifest m("test_stages");
-  m.stage<CounterSource>().stage<TickStampSource>().stage<Accumulate>().stage<Add>().stage<EveryOther>().stage<FailOn>()
+  m.stage<CounterSource>().stage<TickStampSource>().stage<EchoSource>().stage<Accumulate>().stage<Add>().stage<EveryOther>().stage<FailOn>()
       .stage<TextSink>().stage<ThrowsWhenMade>().stage<GridSource>().stage<Flatten>()
       .stage<KeepGrid>().stage<NeedsGrid>().stage<Place>().stage<Band>().stage<MisreadsParam>()
       .stage<WeightedSum>();

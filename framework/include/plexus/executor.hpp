@@ -6,8 +6,12 @@
 //   options.stop_requested = &g_sigint;               // Ctrl-C: stop after the current frame
 //   plexus::RunReport report = executor.run(options);
 //
-// One tick per frame: the sources first, then every other stage once its inputs are ready, on
-// a pool of `threads` workers (1 = all on the calling thread). A stage instance never runs
+// One tick per frame: the sources first (the pipeline's `clock:` before the others), then every
+// other stage once its inputs are ready, on a pool of `threads` workers (1 = all on the
+// calling thread). A feedback edge (STAGE.PORT@previous) reads what that port produced on the
+// previous tick, fixed before the tick starts, so it orders nothing within the tick. Without
+// a clock the run ends when any source ends its stream; with one, when the clock does, and a
+// source that ends before it is empty from then on (its results count `ticks_after_end`). A stage instance never runs
 // twice at once and ticks never overlap, so a stage's outputs depend only on its inputs and
 // its own state: results are identical at any thread count. Every stage is timed on every
 // tick. A stage that throws is reported with pipeline, stage id, type and frame; with
@@ -46,7 +50,7 @@ struct RunReport {
   Series processing_ms;           // the same without the sources (reading, decoding)
   std::vector<StageReport> stages;
   bool interrupted = false;       // stopped by stop_requested (Ctrl-C)
-  bool end_of_stream = false;     // a source ended its stream
+  bool end_of_stream = false;     // the clock (without one: a source) ended its stream
   // Non-empty when the run failed: it stopped on an error, or (on_error: skip_frame) every
   // frame failed.
   std::string failure;

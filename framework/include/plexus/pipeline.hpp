@@ -9,7 +9,9 @@
 // problems at once: unknown stage type or parameter (with did-you-mean, and with the libraries
 // that failed to load when a type is missing), wrong value type, out of range, unknown port,
 // port type mismatch, a required input left unconnected, an input from a disabled stage, a
-// cycle (naming its stages). Disabled stages are dropped; the rest come out in topological
+// cycle (naming its stages; a feedback edge, STAGE.PORT@previous, closes no cycle, but it must
+// feed an optional input, since it is empty on the first tick; a source's inputs are all
+// feedback edges, since the sources run first). Disabled stages are dropped; the rest come out in topological
 // order (ties in the order written).
 #pragma once
 
@@ -28,6 +30,9 @@ namespace plexus {
 struct Connection {
   std::size_t stage = 0;  // index into ValidatedPipeline::stages
   std::size_t port = 0;   // index into that stage's contract outputs
+  // A feedback edge (STAGE.PORT@previous): the value that port had at the end of the previous
+  // tick, empty on the first; it does not order the stages within a tick.
+  bool previous_tick = false;
 };
 
 struct ValidatedStage {

@@ -46,9 +46,15 @@ struct ParamSetting {
   bool from_command_line = false;
 };
 
+// The suffix of a feedback edge's source, "STAGE.PORT@previous".
+inline constexpr const char* kPreviousTick = "previous";
+
 struct InputSetting {
   std::string stage;  // "source" of "source.cloud"
   std::string port;   // "cloud"
+  // Written "dwa.twist@previous": a feedback edge, the output of the previous tick (empty on
+  // the first), which does not order the two stages within a tick.
+  bool previous_tick = false;
   SourceLocation where;      // the value, "source.cloud"
   SourceLocation key_where;  // the input port's name
 };
