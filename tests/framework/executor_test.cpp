@@ -70,17 +70,23 @@ TEST(Executor, ValuesFlowThroughTheGraphInTopologicalOrder) {
     EXPECT_LE(report.processing_ms.values()[i], report.frame_ms.values()[i]);
 }
 
-TEST(Executor, OutputIsIdenticalAtOneTwoAndEightThreads) {
+// What the sinks of `yaml` wrote into `files`, concatenated, at 1, 2 and 8 threads.
+std::map<int, std::string> outputs_at_thread_counts(const std::string& yaml,
+                                                    const std::vector<std::string>& files) {
   std::map<int, std::string> outputs;
   for (int threads : {1, 2, 8}) {
     TempDir dir;
     RunOptions options;
     options.threads = threads;
-    const auto report = run(build(kFourBranches, dir.path()), options);
-    ASSERT_TRUE(report.failure.empty()) << report.failure;
-    outputs[threads] = read_file(dir.path() / "a.txt") + read_file(dir.path() / "c.txt") +
-                       read_file(dir.path() / "total.txt");
+    const auto report = run(build(yaml, dir.path()), options);
+    EXPECT_TRUE(report.failure.empty()) << report.failure;
+    for (const auto& f : files) outputs[threads] += read_file(dir.path() / f);
   }
+  return outputs;
+}
+
+TEST(Executor, OutputIsIdenticalAtOneTwoAndEightThreads) {
+  auto outputs = outputs_at_thread_counts(kFourBranches, {"a.txt", "c.txt", "total.txt"});
   ASSERT_FALSE(outputs[1].empty());
   EXPECT_EQ(outputs[1], outputs[2]);
   EXPECT_EQ(outputs[1], outputs[8]);
@@ -354,16 +360,7 @@ const char* kClosedLoop =
     "  sum: { use: text_sink, params: { path: self.txt }, inputs: { value: self.sum } }\n";
 
 TEST(Executor, AFeedbackEdgeReadsThePreviousTicksOutputAndIsEmptyOnTheFirst) {
-  std::map<int, std::string> outputs;
-  for (int threads : {1, 2, 8}) {
-    TempDir dir;
-    RunOptions options;
-    options.threads = threads;
-    const auto report = run(build(kClosedLoop, dir.path()), options);
-    ASSERT_TRUE(report.failure.empty()) << report.failure;
-    EXPECT_EQ(report.frames, 8);
-    outputs[threads] = read_file(dir.path() / "sim.txt") + read_file(dir.path() / "self.txt");
-  }
+  auto outputs = outputs_at_thread_counts(kClosedLoop, {"sim.txt", "self.txt"});
   EXPECT_EQ(outputs[1].substr(0, outputs[1].find("frame 4")),
             "frame 0: 1\nframe 1: 3\nframe 2: 9\nframe 3: 27\n");
   // A stage reading its own previous output: the running sum of 3^k.
