@@ -13,5 +13,6 @@ plexus_add_test(NAME framework_test SOURCES
   file_glob_test.cpp
   filter_output_test.cpp
   frame_files_test.cpp
+  navigation_types_test.cpp
   LIBRARIES nlohmann_json::nlohmann_json)
 target_include_directories(framework_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/plugins)
