@@ -8,6 +8,7 @@ add_library(plexus SHARED
   src/frame_files.cpp
   src/params.cpp
   src/results.cpp
+  src/sample_table.cpp
   src/series.cpp
   src/types.cpp
   src/robot_types.cpp

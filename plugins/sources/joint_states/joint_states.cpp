@@ -12,7 +12,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "joint_state_file.hpp"
+#include "plexus/sample_table.hpp"
 #include "plexus/plexus.hpp"
 #include "plexus/plugin_export.hpp"
 #include "plexus/types/robot.hpp"
@@ -48,9 +48,9 @@ class JointStates final : public plexus::Stage {
   }
 
   // The table `path` names; its problems are ParamErrors on `path` (validate reports them).
-  static JointStateTable read_table(const plexus::Params& p) {
+  static plexus::SampleTable read_table(const plexus::Params& p) {
     try {
-      return read_joint_state_file(p.path("path"));
+      return plexus::read_sample_table(p.path("path"), "joint");
     } catch (const plexus::ParamError&) {
       throw;
     } catch (const plexus::Error& e) {
@@ -96,7 +96,7 @@ class JointStates final : public plexus::Stage {
     }
     ctx.set_stamp(stamp);
     plexus::JointState state;
-    state.names = table_.joints;
+    state.names = table_.columns;
     state.positions = table_.rows[row];
     state.stamp = stamp;
     ctx.output("joints", std::move(state));
@@ -105,7 +105,7 @@ class JointStates final : public plexus::Stage {
  private:
   std::string file_;
   double max_dt_ = 0.02;
-  JointStateTable table_;
+  plexus::SampleTable table_;
 };
 
 plexus::PluginManifest manifest() {

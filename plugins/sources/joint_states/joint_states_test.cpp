@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "joint_state_file.hpp"
+#include "plexus/sample_table.hpp"
 #include "plexus/error.hpp"
 #include "plexus/testing/gtest.hpp"
 #include "plexus/types/robot.hpp"
@@ -82,7 +82,7 @@ TEST(JointStates, AFileWithoutStampsPlaysOneRowPerFrameThenEnds) {
 
 TEST(JointStateFile, BrokenTablesAreErrorsAtTheirLine) {
   auto error_for = [](const std::string& text) {
-    return error_of([&] { parse_joint_state_table(text, "q.csv"); });
+    return error_of([&] { plexus::parse_sample_table(text, "q.csv", "joint"); });
   };
   const std::string header = "stamp,left_s0,left_s1\n";
   EXPECT_NE(error_for(header + "1,0.1,nan\n").find("q.csv:2: joint 'left_s1': nan is not a finite"),
@@ -115,7 +115,7 @@ TEST(JointStates, ABrokenTableIsAParameterErrorOfPath) {
 }
 
 TEST(JointStateFile, NearestRowPrefersTheEarlierOnATie) {
-  JointStateTable t = parse_joint_state_table("stamp,j\n1,0\n2,0\n4,0\n", "q.csv");
+  plexus::SampleTable t = plexus::parse_sample_table("stamp,j\n1,0\n2,0\n4,0\n", "q.csv", "joint");
   EXPECT_EQ(t.nearest(-5), 0u);
   EXPECT_EQ(t.nearest(1.5), 0u);
   EXPECT_EQ(t.nearest(1.6), 1u);

@@ -1,5 +1,5 @@
-// Reading joint-state tables (joint_state_file.hpp).
-#include "joint_state_file.hpp"
+// Reading tables of recorded samples (plexus/sample_table.hpp).
+#include "plexus/sample_table.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -11,7 +11,7 @@
 #include "plexus/error.hpp"
 #include "plexus/text_file.hpp"
 
-namespace plexus::sources {
+namespace plexus {
 namespace {
 
 constexpr std::size_t kMaxFileBytes = std::size_t{256} << 20;
@@ -34,7 +34,7 @@ std::vector<std::string> cells_of(const std::string& line) {
 
 }  // namespace
 
-std::size_t JointStateTable::nearest(double stamp) const {
+std::size_t SampleTable::nearest(double stamp) const {
   const auto it = std::lower_bound(stamps.begin(), stamps.end(), stamp);
   if (it == stamps.begin()) return 0;
   if (it == stamps.end()) return stamps.size() - 1;
@@ -42,8 +42,9 @@ std::size_t JointStateTable::nearest(double stamp) const {
   return (stamp - stamps[after - 1] <= stamps[after] - stamp) ? after - 1 : after;
 }
 
-JointStateTable parse_joint_state_table(const std::string& text, const std::string& file) {
-  JointStateTable t;
+SampleTable parse_sample_table(const std::string& text, const std::string& file,
+                               const std::string& noun) {
+  SampleTable t;
   std::istringstream in(text);
   std::string line;
   std::size_t line_no = 0;
@@ -55,7 +56,7 @@ JointStateTable parse_joint_state_table(const std::string& text, const std::stri
     ++line_no;
     if (line.size() > kMaxLineBytes)
       fail("a line of " + std::to_string(line.size()) + " bytes, longer than the " +
-           std::to_string(kMaxLineBytes) + " a joint-state row may have");
+           std::to_string(kMaxLineBytes) + " a sample row may have");
     const std::string content = trim(line);
     if (content.empty() || content[0] == '#') continue;
     std::vector<std::string> cells = cells_of(content);
@@ -65,18 +66,19 @@ JointStateTable parse_joint_state_table(const std::string& text, const std::stri
       std::set<std::string> seen;
       for (std::size_t i = t.stamped ? 1 : 0; i < cells.size(); ++i) {
         if (cells[i].empty()) fail("column " + std::to_string(i + 1) + " of the header has no name");
-        if (!seen.insert(cells[i]).second) fail("joint '" + cells[i] + "' is named twice in the header");
-        t.joints.push_back(cells[i]);
+        if (!seen.insert(cells[i]).second) fail(noun + " '" + cells[i] + "' is named twice in the header");
+        t.columns.push_back(cells[i]);
       }
-      if (t.joints.empty())
-        fail("the header names no joint (expected 'stamp,<joint>,...' or '<joint>,...')");
+      if (t.columns.empty())
+        fail("the header names no " + noun + " (expected 'stamp,<" + noun + ">,...' or '<" +
+             noun + ">,...')");
       continue;
     }
-    const std::size_t expected = t.joints.size() + (t.stamped ? 1 : 0);
+    const std::size_t expected = t.columns.size() + (t.stamped ? 1 : 0);
     if (cells.size() != expected)
       fail("a row of " + std::to_string(cells.size()) + " cells, but the header has " +
            std::to_string(expected) + " columns" +
-           (cells.size() < expected ? " (joint '" + t.joints[cells.size() - (t.stamped ? 1 : 0)] +
+           (cells.size() < expected ? " (" + noun + " '" + t.columns[cells.size() - (t.stamped ? 1 : 0)] +
                                           "' and after are missing)"
                                     : ""));
     std::vector<double> values(cells.size());
@@ -85,8 +87,8 @@ JointStateTable parse_joint_state_table(const std::string& text, const std::stri
       char* end = nullptr;
       errno = 0;
       values[i] = std::strtod(begin, &end);
-      const std::string column = (t.stamped && i == 0) ? "stamp" : "joint '" +
-                                 t.joints[i - (t.stamped ? 1 : 0)] + "'";
+      const std::string column = (t.stamped && i == 0) ? "stamp" : noun + " '" +
+                                 t.columns[i - (t.stamped ? 1 : 0)] + "'";
       if (cells[i].empty() || end != begin + cells[i].size())
         fail(column + ": '" + cells[i] + "' is not a number");
       if (!std::isfinite(values[i]) || errno == ERANGE)
@@ -102,13 +104,24 @@ JointStateTable parse_joint_state_table(const std::string& text, const std::stri
     t.rows.push_back(std::move(values));
     t.lines.push_back(line_no);
   }
-  if (!header_read) throw Error(file + ": no header row (expected 'stamp,<joint>,...' or '<joint>,...')");
+  if (!header_read)
+    throw Error(file + ": no header row (expected 'stamp,<" + noun + ">,...' or '<" + noun +
+                ">,...')");
   if (t.rows.empty()) throw Error(file + ": the header is followed by no sample");
   return t;
 }
 
-JointStateTable read_joint_state_file(const std::filesystem::path& file) {
-  return parse_joint_state_table(read_input_file(file, kMaxFileBytes), file.string());
+SampleTable read_sample_table(const std::filesystem::path& file, const std::string& noun) {
+  return parse_sample_table(read_input_file(file, kMaxFileBytes), file.string(), noun);
 }
 
-}  // namespace plexus::sources
+std::size_t column_index(const SampleTable& table, const std::string& name,
+                         const std::string& file) {
+  for (std::size_t i = 0; i < table.columns.size(); ++i)
+    if (table.columns[i] == name) return i;
+  std::string have;
+  for (const auto& c : table.columns) have += (have.empty() ? "" : ", ") + c;
+  throw Error(file + ": no column '" + name + "' in the header (it has " + have + ")");
+}
+
+}  // namespace plexus
