@@ -21,14 +21,7 @@ fs::path write(const fs::path& dir, const std::string& name, const std::string& 
   return dir / name;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using plexus::testing::error_of;
 
 const char* kStamped =
     "# Baxter's left arm, 100 Hz\n"

@@ -32,6 +32,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -91,6 +92,16 @@ class SimdPaths : public ::testing::TestWithParam<const char*> {
   void TearDown() override { ::unsetenv("PLEXUS_NO_AVX2"); }
 };
 inline const auto kSimdPaths = ::testing::Values("0", "1");
+
+// What `f` throws (any std::exception's message), or "" when it throws nothing.
+inline std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
 
 inline std::vector<std::string> file_names(const std::filesystem::path& dir) {
   std::vector<std::string> names;
