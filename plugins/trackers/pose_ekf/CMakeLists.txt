@@ -1,0 +1,6 @@
+plexus_add_plugin(NAME pose_ekf SOURCES pose_ekf.cpp pose_ekf_stage.cpp)
+if(PLEXUS_BUILD_TESTS)
+  plexus_add_test(NAME pose_ekf_test SOURCES pose_ekf_test.cpp LIBRARIES plexus_pose_ekf_objects)
+  plexus_add_test(NAME pose_ekf_stage_test SOURCES pose_ekf_stage_test.cpp)
+endif()
+plexus_add_bench(NAME pose_ekf_bench SOURCES pose_ekf_bench.cpp LIBRARIES plexus_pose_ekf_objects)
