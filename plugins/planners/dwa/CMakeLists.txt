@@ -1,0 +1,6 @@
+plexus_add_plugin(NAME dwa SOURCES dwa.cpp dwa_stage.cpp)
+if(PLEXUS_BUILD_TESTS)
+  plexus_add_test(NAME dwa_test SOURCES dwa_test.cpp LIBRARIES plexus_dwa_objects)
+  plexus_add_test(NAME dwa_stage_test SOURCES dwa_stage_test.cpp)
+endif()
+plexus_add_bench(NAME dwa_bench SOURCES dwa_bench.cpp LIBRARIES plexus_dwa_objects)
