@@ -1,6 +1,7 @@
 # libplexus: the types, the stage API, plugin loading, pipeline files, the executor.
 add_library(plexus SHARED
   src/atomic_file.cpp
+  src/camera_mount.cpp
   src/contract.cpp
   src/cpu.cpp
   src/file_glob.cpp

@@ -12,14 +12,13 @@
 
 #include <Eigen/Geometry>
 
+#include "plexus/camera_mount.hpp"
 #include "plexus/plexus.hpp"
 #include "plexus/plugin_export.hpp"
 #include "plexus/types/pose.hpp"
 
 namespace plexus::sources {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 class StaticPose final : public plexus::Stage {
  public:
@@ -45,19 +44,7 @@ class StaticPose final : public plexus::Stage {
   void configure(const plexus::Params& p) override {
     const auto& t = p.numbers("position");
     const auto& a = p.numbers("roll_pitch_yaw");
-    const double roll = a[0] * kPi / 180, pitch = a[1] * kPi / 180, yaw = a[2] * kPi / 180;
-    // Body axes in the world (z-y-x), pitch positive down: a rotation about +y by +pitch
-    // tilts x (forward) towards -z.
-    const Eigen::Matrix3d body = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                                  Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                                  Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-                                     .toRotationMatrix();
-    // Optical axes in body axes: x right = -y, y down = -z, z forward = +x.
-    Eigen::Matrix3d optical;
-    optical << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-    pose_.world_from_sensor = Eigen::Isometry3d::Identity();
-    pose_.world_from_sensor.linear() = body * optical;
-    pose_.world_from_sensor.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
+    pose_.world_from_sensor = plexus::camera_mount({t[0], t[1], t[2]}, {a[0], a[1], a[2]});
     pose_.sensor_frame_id = p.string("sensor_frame");
     period_ = 1.0 / p.real("rate_hz");
   }

@@ -40,6 +40,7 @@ struct Goal {
   double tolerance = 0.25;  // metres: reached when the robot is within this of pose's (x, y)
   int index = 0;            // which waypoint of the list (0-based)
   int count = 1;            // how many the list has
+  bool all_reached = false; // the last one is reached: the list is done (pose is the last)
   std::string frame_id = "world";
   double stamp = 0.0;
 };
