@@ -7,6 +7,7 @@
 #include "occupancy_mapper.hpp"
 #include "plexus/plexus.hpp"
 #include "plexus/plugin_export.hpp"
+#include "plexus/ros_map.hpp"
 #include "plexus/types/cloud.hpp"
 #include "plexus/types/occupancy_grid.hpp"
 #include "plexus/types/pose.hpp"
@@ -105,11 +106,35 @@ class OccupancyGridStage final : public plexus::Stage {
                    .doc("how far costs spread from obstacles (seed 003: 0.5 m)"))
         .param(ParamSpec::real("cost_scaling_factor", d.cost_scaling_factor).range(0.0, 100.0)
                    .doc("k of the exponential decay (costmap_2d's default 10)"))
+        .param(ParamSpec::input_path("map")
+                   .doc("a ROS map_server map.yaml to start from (RTAB-Map's, Nav2's map_saver's, "
+                        "or an earlier run's); its resolution must be the grid's"))
+        .param(ParamSpec::output_path("map_out", "map.yaml")
+                   .doc("where the final grid is saved at the end, as map_server's map.yaml + "
+                        "map.pgm (trinary: occupied >= occupied_probability, free <= 19 %)"))
         .check(plexus::check_by_throwing(&read_options))
         .build();
   }
 
-  void configure(const plexus::Params& p) override { mapper_.emplace(read_options(p)); }
+  void configure(const plexus::Params& p) override {
+    mapper_.emplace(read_options(p));
+    if (p.has("map")) {
+      try {
+        mapper_->seed_from(plexus::read_ros_map(p.path("map")));
+      } catch (const plexus::Error& e) {
+        throw plexus::ParamError("map", e.what());
+      }
+    }
+    map_out_ = p.path("map_out");
+  }
+
+  void finish(plexus::Results& results) override {
+    if (!mapper_ || !integrated_) return;
+    plexus::OccupancyGrid grid = mapper_->grid();
+    plexus::write_ros_map(grid, map_out_,
+                          static_cast<int>(std::lround(100 * mapper_->options().occupied_probability)));
+    results.set("map", map_out_.string());
+  }
 
   void process(plexus::StageContext& ctx) override {
     const auto cloud = ctx.input<plexus::Cloud>("cloud");
@@ -120,6 +145,7 @@ class OccupancyGridStage final : public plexus::Stage {
     points_.reserve(cloud->points.size());
     for (const auto& p : cloud->points) points_.emplace_back(p.x, p.y, p.z);
     mapper_->integrate(points_, pose->world_from_sensor.translation());
+    integrated_ = true;
     plexus::OccupancyGrid grid = mapper_->grid();
     grid.frame_id = plexus::kWorldFrame;
     grid.stamp = cloud->stamp;
@@ -134,6 +160,8 @@ class OccupancyGridStage final : public plexus::Stage {
  private:
   std::optional<OccupancyMapper> mapper_;
   std::vector<Eigen::Vector3f> points_;
+  std::filesystem::path map_out_;
+  bool integrated_ = false;
 };
 
 plexus::PluginManifest manifest() {

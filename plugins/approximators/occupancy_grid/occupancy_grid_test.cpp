@@ -9,6 +9,8 @@
 
 #include "occupancy_mapper.hpp"
 #include "plexus/error.hpp"
+#include "plexus/ros_map.hpp"
+#include "plexus/testing/gtest.hpp"
 #include "plexus/testing/stage_harness.hpp"
 #include "plexus/types/cloud.hpp"
 #include "plexus/types/pose.hpp"
@@ -128,6 +130,47 @@ TEST(OccupancyGridStage, MapsAWorldCloudAndRefusesACameraFrameOne) {
   EXPECT_THROW(plexus::testing::StageHarness("occupancy_grid",
                                              "{inscribed_radius: 0.6, inflation_radius: 0.5}"),
                plexus::Error);
+}
+
+TEST(OccupancyGridStage, SavesTheMapAndStartsFromASavedOne) {
+  plexus::testing::ScratchDir dir;
+  const std::string grid = "origin_x: -1, origin_y: -1, width: 100, height: 100";
+  plexus::Cloud cloud;
+  cloud.frame_id = "world";
+  for (const auto& p : wall_and_floor(2.0f)) cloud.points.push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  plexus::Pose pose;
+  pose.world_from_sensor.translation() = Eigen::Vector3d(0, 0, 1.2);
+  plexus::OccupancyGrid first;
+  {
+    plexus::testing::StageHarness stage(
+        "occupancy_grid", "{" + grid + ", map_out: " + (dir / "room.yaml").string() + "}");
+    for (int i = 0; i < 3; ++i) {
+      stage.set_input("cloud", cloud).set_input("pose", pose);
+      stage.run();
+    }
+    first = *stage.output<plexus::OccupancyGrid>("grid");
+    stage.finish();
+  }
+  ASSERT_TRUE(std::filesystem::exists(dir / "room.pgm"));
+  const plexus::OccupancyGrid saved = plexus::read_ros_map(dir / "room.yaml");
+  ASSERT_EQ(saved.width, 100);
+  EXPECT_DOUBLE_EQ(saved.origin_x, -1.0);
+  for (std::size_t c = 0; c < first.cells.size(); ++c) {
+    const int v = first.cells[c];
+    const int expected = v >= 65 ? 100 : (v >= 0 && v <= 19 ? 0 : -1);
+    ASSERT_EQ(saved.cells[c], expected) << "cell " << c << " was " << v;
+  }
+  // A new run from the saved map knows the wall before seeing anything.
+  plexus::testing::StageHarness again(
+      "occupancy_grid", "{" + grid + ", map: " + (dir / "room.yaml").string() +
+                            ", map_out: " + (dir / "again.yaml").string() + "}");
+  plexus::Cloud empty;
+  empty.frame_id = "world";
+  again.set_input("cloud", empty).set_input("pose", pose);
+  again.run();
+  const auto g = again.output<plexus::OccupancyGrid>("grid");
+  const auto wall = *g->cell_at(2.0, 0.0);
+  EXPECT_EQ(g->cost[g->index(wall.x, wall.y)], 254);
 }
 
 }  // namespace

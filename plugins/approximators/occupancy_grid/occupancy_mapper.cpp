@@ -136,6 +136,25 @@ plexus::OccupancyGrid OccupancyMapper::grid() const {
   return g;
 }
 
+void OccupancyMapper::seed_from(const plexus::OccupancyGrid& map) {
+  const MapperOptions& o = options_;
+  if (std::abs(map.resolution - o.resolution) > 1e-9)
+    throw plexus::Error("the map's resolution " + std::to_string(map.resolution) +
+                        " m differs from the grid's " + std::to_string(o.resolution) + " m");
+  for (int y = 0; y < o.height; ++y)
+    for (int x = 0; x < o.width; ++x) {
+      const auto c = map.cell_at(o.origin_x + (x + 0.5) * o.resolution,
+                                 o.origin_y + (y + 0.5) * o.resolution);
+      if (!c) continue;
+      const int v = map.cells[map.index(c->x, c->y)];
+      if (v < 0) continue;
+      const double p = std::clamp(v / 100.0, 1e-6, 1.0 - 1e-6);
+      const std::size_t i = static_cast<std::size_t>(y) * o.width + x;
+      log_odds_[i] = static_cast<float>(std::clamp(std::log(p / (1.0 - p)), o.l_min, o.l_max));
+      seen_[i] = 1;
+    }
+}
+
 std::uint8_t inflation_cost(double d, double inscribed_radius, double inflation_radius,
                             double cost_scaling_factor) {
   if (d <= 0.0) return plexus::cost::kLethal;

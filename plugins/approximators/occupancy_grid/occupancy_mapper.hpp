@@ -64,6 +64,11 @@ class OccupancyMapper {
   // The grid: cells −1 (never seen) or round(100 p), and the inflated costs.
   plexus::OccupancyGrid grid() const;
 
+  // Starts from a known map (a map_server file): its known cells set the log-odds of the
+  // grid cells whose centres fall in them (0..100 % as a probability, clamped). Throws
+  // plexus::Error when the map's resolution differs from the grid's.
+  void seed_from(const plexus::OccupancyGrid& map);
+
   const MapperOptions& options() const { return options_; }
   // After integrate(): the frame's hit and floor cells, and the cells its rays crossed.
   std::size_t frame_hit_cells() const { return frame_hits_; }

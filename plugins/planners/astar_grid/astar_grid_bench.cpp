@@ -17,6 +17,7 @@
 
 #include "astar_grid.hpp"
 #include "grid_files.hpp"
+#include "plexus/ros_map.hpp"
 #include "reference_planners.hpp"
 
 namespace plexus::planners {
@@ -75,7 +76,7 @@ const Problem& problem() {
     const std::filesystem::path yaml =
         std::filesystem::path(PLEXUS_SHARED_DATA_DIR) / "rosmaps/willow_full/map.yaml";
     if (!std::filesystem::exists(yaml)) return p;
-    const OccupancyGrid map = read_ros_map(yaml);
+    const OccupancyGrid map = plexus::read_ros_map(yaml);
     int best_x = 0, best_y = 0;
     std::size_t best = 0;
     for (int y0 = 0; y0 + kSide <= map.height; y0 += 25) {

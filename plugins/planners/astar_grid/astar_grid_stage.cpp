@@ -11,6 +11,7 @@
 
 #include "astar_grid.hpp"
 #include "grid_files.hpp"
+#include "plexus/ros_map.hpp"
 #include "plexus/plexus.hpp"
 #include "plexus/plugin_export.hpp"
 #include "plexus/types/navigation.hpp"
@@ -272,7 +273,7 @@ class RosMapSource final : public GridSource {
   }
   static OccupancyGrid read(const Params& p) {
     try {
-      return read_ros_map(p.path("path"));
+      return plexus::read_ros_map(p.path("path"));
     } catch (const ParamError&) {
       throw;
     } catch (const Error& e) {

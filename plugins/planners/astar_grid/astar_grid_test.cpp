@@ -9,6 +9,7 @@
 
 #include "astar_grid.hpp"
 #include "grid_files.hpp"
+#include "plexus/ros_map.hpp"
 #include "plexus/error.hpp"
 #include "plexus/testing/gtest.hpp"
 #include "reference_planners.hpp"
@@ -224,12 +225,12 @@ TEST(MovingAi, BadFilesAreErrorsAtTheirLine) {
 
 TEST(RosMap, ReadsTheTurtlebotAndWillowGarageMaps) {
   PLEXUS_REQUIRE_SHARED_DATA(dir, "rosmaps");
-  const OccupancyGrid t = read_ros_map(dir / "turtlebot3_world" / "map.yaml");
+  const OccupancyGrid t = plexus::read_ros_map(dir / "turtlebot3_world" / "map.yaml");
   EXPECT_EQ(t.width, 384);
   EXPECT_EQ(t.height, 384);
   EXPECT_DOUBLE_EQ(t.resolution, 0.05);
   EXPECT_DOUBLE_EQ(t.origin_x, -10.0);
-  const OccupancyGrid w = read_ros_map(dir / "willow_full" / "map.yaml");
+  const OccupancyGrid w = plexus::read_ros_map(dir / "willow_full" / "map.yaml");
   EXPECT_EQ(w.width, 1165);
   EXPECT_EQ(w.height, 945);
   for (const OccupancyGrid* g : {&t, &w}) {
@@ -249,20 +250,20 @@ TEST(RosMap, TrinaryThresholdsNegateAndTheImageRowOrder) {
   write(dir.path(), "m.pgm", pgm);
   const std::string yaml = "image: m.pgm\nresolution: 0.1\norigin: [1.0, 2.0, 0.0]\n"
                            "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
-  const OccupancyGrid g = read_ros_map(write(dir.path(), "m.yaml", yaml + "negate: 0\n"));
+  const OccupancyGrid g = plexus::read_ros_map(write(dir.path(), "m.yaml", yaml + "negate: 0\n"));
   EXPECT_EQ(g.cells, (std::vector<std::int8_t>{0, 0, 0, 100, -1, 0}));  // y = 0 is the bottom
   EXPECT_DOUBLE_EQ(g.origin_y, 2.0);
-  const OccupancyGrid n = read_ros_map(write(dir.path(), "n.yaml", yaml + "negate: 1\n"));
+  const OccupancyGrid n = plexus::read_ros_map(write(dir.path(), "n.yaml", yaml + "negate: 1\n"));
   EXPECT_EQ(n.cells, (std::vector<std::int8_t>{100, 100, 100, 0, -1, 100}));
   const fs::path rotated = write(dir.path(), "r.yaml",
                                  "image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0.5]\n"
                                  "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
-  EXPECT_NE(error_of([&] { read_ros_map(rotated); }).find("r.yaml:3: a rotated map"),
+  EXPECT_NE(error_of([&] { plexus::read_ros_map(rotated); }).find("r.yaml:3: a rotated map"),
             std::string::npos);
   const fs::path noimage = write(dir.path(), "x.yaml",
                                  "image: none.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n"
                                  "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
-  EXPECT_NE(error_of([&] { read_ros_map(noimage); }).find("x.yaml:1: image"), std::string::npos);
+  EXPECT_NE(error_of([&] { plexus::read_ros_map(noimage); }).find("x.yaml:1: image"), std::string::npos);
 }
 
 }  // namespace

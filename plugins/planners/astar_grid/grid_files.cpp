@@ -4,7 +4,6 @@
 //   MovingAiMap m = read_movingai_map(dir / "arena.map");
 #include "grid_files.hpp"
 
-#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <fstream>
@@ -127,92 +126,6 @@ std::vector<MovingAiQuery> read_movingai_scen(const fs::path& file) {
     queries.push_back(q);
   }
   return queries;
-}
-
-OccupancyGrid read_ros_map(const fs::path& yaml_file) {
-  YAML::Node y;
-  try {
-    y = YAML::LoadFile(yaml_file.string());
-  } catch (const YAML::Exception& e) {
-    fail(yaml_file, e.mark.line + 1, e.msg);
-  }
-  const auto need = [&](const char* key) {
-    if (!y[key]) fail(yaml_file, 1, std::string("missing '") + key + "'");
-    return y[key];
-  };
-  const auto at = [&](const char* key) { return y[key].Mark().line + 1; };
-  std::string image;
-  double resolution = 0, occupied = 0, free = 0;
-  bool negate = false;
-  std::vector<double> origin;
-  std::string mode = "trinary";
-  try {
-    image = need("image").as<std::string>();
-    resolution = need("resolution").as<double>();
-    origin = need("origin").as<std::vector<double>>();
-    negate = need("negate").as<int>() != 0;
-    occupied = need("occupied_thresh").as<double>();
-    free = need("free_thresh").as<double>();
-    if (y["mode"]) mode = y["mode"].as<std::string>();
-  } catch (const YAML::Exception& e) {
-    fail(yaml_file, e.mark.line + 1, e.msg);
-  }
-  if (!(resolution > 0)) fail(yaml_file, at("resolution"), "resolution must be positive");
-  if (origin.size() != 3) fail(yaml_file, at("origin"), "origin must be [x, y, yaw]");
-  if (origin[2] != 0.0)
-    fail(yaml_file, at("origin"), "a rotated map (yaw " + std::to_string(origin[2]) +
-                                      ") is not supported: OccupancyGrid is axis-aligned");
-  if (mode != "trinary" && mode != "scale" && mode != "raw")
-    fail(yaml_file, at("mode"), "mode '" + mode + "' is not trinary, scale or raw");
-  fs::path pgm = image;
-  if (pgm.is_relative()) pgm = yaml_file.parent_path() / pgm;
-  if (!fs::exists(pgm)) fail(yaml_file, at("image"), "image " + pgm.string() + " is missing");
-
-  std::ifstream in = open(pgm, std::ios::binary);
-  std::string magic;
-  in >> magic;
-  if (magic != "P5") throw plexus::Error(pgm.string() + ": not a binary PGM (P5)");
-  int header[3] = {0, 0, 0};
-  for (int& v : header) {
-    in >> std::ws;
-    while (in.peek() == '#') {
-      std::string comment;
-      std::getline(in, comment);
-      in >> std::ws;
-    }
-    in >> v;
-  }
-  const int width = header[0], height = header[1], maxval = header[2];
-  if (!in || width <= 0 || height <= 0 || maxval != 255)
-    throw plexus::Error(pgm.string() + ": bad PGM header (only 8-bit images are read)");
-  in.get();
-  std::vector<unsigned char> pixels(static_cast<std::size_t>(width) * height);
-  in.read(reinterpret_cast<char*>(pixels.data()), static_cast<std::streamsize>(pixels.size()));
-  if (in.gcount() != static_cast<std::streamsize>(pixels.size()))
-    throw plexus::Error(pgm.string() + ": the image is shorter than " + std::to_string(width) +
-                        " x " + std::to_string(height));
-
-  OccupancyGrid g = OccupancyGrid::unknown(width, height, resolution, origin[0], origin[1]);
-  for (int row = 0; row < height; ++row) {
-    for (int x = 0; x < width; ++x) {
-      const int v = pixels[static_cast<std::size_t>(row) * width + x];
-      std::int8_t& cell = g.cells[g.index(x, height - 1 - row)];
-      if (mode == "raw") {
-        cell = v > 100 ? std::int8_t{-1} : static_cast<std::int8_t>(v);
-        continue;
-      }
-      const double p = negate ? v / 255.0 : (255.0 - v) / 255.0;  // occupancy probability
-      if (p > occupied)
-        cell = 100;
-      else if (p < free)
-        cell = 0;
-      else if (mode == "scale")
-        cell = static_cast<std::int8_t>(std::lround(99.0 * (p - free) / (occupied - free)));
-      else
-        cell = -1;
-    }
-  }
-  return g;
 }
 
 }  // namespace plexus::planners

@@ -1,11 +1,10 @@
 // plugins/planners/astar_grid/grid_files.hpp — grid maps from files: the Moving AI benchmark's
-// .map and .scen (Sturtevant 2012, movingai.com/benchmarks/formats.html) and ROS map_server's
-// map.yaml + PGM.
+// .map and .scen (Sturtevant 2012, movingai.com/benchmarks/formats.html). ROS map_server's
+// map.yaml + PGM is plexus/ros_map.hpp.
 //
 //   const plexus::planners::MovingAiMap map = plexus::planners::read_movingai_map("arena.map");
 //   for (const auto& q : plexus::planners::read_movingai_scen("arena.map.scen"))
 //     plan(map.traversal(), {q.start_x, q.start_y}, {q.goal_x, q.goal_y});  // vs q.optimal
-//   plexus::OccupancyGrid g = plexus::planners::read_ros_map("rosmaps/willow_full/map.yaml");
 //
 // Every malformed line is a plexus::Error naming FILE:LINE.
 #pragma once
@@ -46,10 +45,5 @@ struct MovingAiQuery {
 
 MovingAiMap read_movingai_map(const std::filesystem::path& file);
 std::vector<MovingAiQuery> read_movingai_scen(const std::filesystem::path& file);
-
-// A ROS map_server map: map.yaml's image (a P5 PGM, relative to the yaml), resolution, origin
-// [x, y, yaw] (yaw must be 0: grids are not rotated), negate, occupied_thresh, free_thresh and
-// mode (trinary, the default; scale; raw). The image's top row is the grid's last (y up).
-OccupancyGrid read_ros_map(const std::filesystem::path& yaml_file);
 
 }  // namespace plexus::planners
