@@ -7,3 +7,7 @@ plexus_add_test(NAME baxter_pipeline_test SOURCES baxter_pipeline_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/e2e/process.cpp LIBRARIES opencv_imgcodecs)
 target_include_directories(baxter_pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/e2e)
 target_compile_definitions(baxter_pipeline_test PRIVATE PLEXUS_EXE="$<TARGET_FILE:plexus_cli>")
+plexus_add_test(NAME g1_pipeline_test SOURCES g1_pipeline_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/e2e/process.cpp)
+target_include_directories(g1_pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/e2e)
+target_compile_definitions(g1_pipeline_test PRIVATE PLEXUS_EXE="$<TARGET_FILE:plexus_cli>")

@@ -5,7 +5,9 @@
 //   stages:
 //     sim: { use: g1_room, params: { seed: 1 }, inputs: { cmd_vel: dwa.cmd_vel@previous } }
 //     ekf: { use: pose_ekf, inputs: { odometry: sim.odometry, imu: sim.imu, visual: sim.visual } }
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -97,11 +99,15 @@ class G1RoomSource final : public Stage {
              "IMU (200 Hz), leg odometry (50 Hz, scale error and yaw-rate bias), visual "
              "localisation (5 Hz, late, with dropouts and outliers) and the truth arrive as "
              "the batches of samples in (previous tick, this tick]. The pipeline's clock: "
-             "frame f is stamped f / rate_hz; the stream ends after `duration`. Deterministic "
-             "for a seed and a command sequence.")
+             "frame f is stamped f / rate_hz; the stream ends after `duration`, or once the "
+             "`goal` input (a feedback edge from the waypoint list) says the last waypoint is "
+             "reached. Deterministic for a seed and a command sequence.")
         .optional_input<Twist>("cmd_vel", "the planner's command, through a feedback edge "
                                           "(dwa.cmd_vel@previous): linear.x m/s, angular.z "
                                           "rad/s; empty = stand still")
+        .optional_input<Goal>("goal", "the waypoint list's goal, through a feedback edge "
+                                      "(goals.goal@previous): the run ends the tick after it "
+                                      "says all_reached")
         .output<Cloud>("cloud", "organized width x height, frame 'camera' (optical: x right, "
                                 "y down, z forward), NaN where there is no return")
             .has(property::organized, "yes")
@@ -214,7 +220,8 @@ class G1RoomSource final : public Stage {
 
   void process(StageContext& ctx) override {
     const double t = static_cast<double>(ctx.frame()) / rate_hz_;
-    if (t > duration_ + 1e-9) {
+    const auto goal = ctx.input<Goal>("goal");
+    if (t > duration_ + 1e-9 || (goal && goal->all_reached)) {
       ctx.end_of_stream();
       return;
     }
@@ -245,6 +252,12 @@ class G1RoomSource final : public Stage {
     r.count("visual_outliers", streams_.visual_outliers);
     r.record("speed", std::abs(room_->speed()));
     r.set("distance_walked", room_->distance_walked());
+    // The true clearance: from the robot's edge to the nearest obstacle (the person included).
+    const double clearance =
+        room_->clearance(room_->x(), room_->y(), t) - room_->config().robot_radius;
+    r.record("clearance", clearance);
+    min_clearance_ = std::min(min_clearance_, clearance);
+    r.set("min_clearance", min_clearance_);
 
     ctx.output<Cloud>("cloud", std::move(cloud));
     ctx.output<Pose>("camera_pose", std::move(pose));
@@ -258,6 +271,7 @@ class G1RoomSource final : public Stage {
   std::unique_ptr<G1Room> room_;
   G1RoomStreams streams_;
   double rate_hz_ = 15.0;
+  double min_clearance_ = std::numeric_limits<double>::infinity();
   double duration_ = 120.0;
   std::int64_t contacts_ = 0;
 };

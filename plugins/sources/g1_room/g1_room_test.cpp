@@ -182,6 +182,27 @@ TEST(G1Room, StopsAtAWallAndCountsAContact) {
   EXPECT_LT(sim.results().series().at("speed").values().back(), 0.05);
 }
 
+TEST(G1Room, EndsOnceTheGoalListIsDoneOrAtItsDuration) {
+  StageHarness sim("g1_room", "{duration: 10}");
+  Goal goal;
+  goal.count = 2;
+  goal.index = 1;
+  sim.set_input("goal", goal);
+  sim.run();
+  EXPECT_FALSE(sim.ended());
+  goal.all_reached = true;
+  sim.set_input("goal", goal);
+  sim.run();
+  EXPECT_TRUE(sim.ended());
+
+  StageHarness timed("g1_room", "{duration: 0.1, rate_hz: 10}");
+  timed.run();  // t = 0
+  timed.run();  // t = 0.1
+  EXPECT_FALSE(timed.ended());
+  timed.run();  // t = 0.2 > duration
+  EXPECT_TRUE(timed.ended());
+}
+
 TEST(G1Room, CloudSeesTheFloorAndTheWallWhereTheRaysMeetThem) {
   G1RoomConfig c = still_config(1.0, 2.0, 180.0 * kDeg);  // facing the west wall, 2 m away
   c.depth.noise_k = 0.0;
