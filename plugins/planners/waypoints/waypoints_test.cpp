@@ -1,5 +1,6 @@
 // waypoints_test.cpp — the goal advances when the robot is within tolerance, stays the last
 // one after the end, and a bad list is a parameter error.
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -47,6 +48,27 @@ TEST(Waypoints, AdvancesWhenReachedAndStaysOnTheLast) {
   EXPECT_EQ(std::get<double>(w.results().summaries().at("reached_0_s")), 1.0);
   EXPECT_EQ(std::get<double>(w.results().summaries().at("reached_1_s")), 3.0);
   EXPECT_EQ(std::get<double>(w.results().summaries().at("all_reached")), 1.0);
+}
+
+TEST(Waypoints, ReadsTheListFromAFile) {
+  plexus::testing::ScratchDir dir;
+  std::ofstream(dir / "tour.txt") << "# x y\n1.5 2\n\n-3 4.25\n";
+  StageHarness w("waypoints", "{file: " + (dir / "tour.txt").string() + "}");
+  w.set_input("pose", at(0, 0, 0));
+  w.run();
+  const auto g = w.output<plexus::Goal>("goal");
+  EXPECT_EQ(g->count, 2);
+  EXPECT_DOUBLE_EQ(g->pose.x, 1.5);
+  std::ofstream(dir / "bad.txt") << "1 2\n3 x\n";
+  EXPECT_NE(plexus::testing::error_of([&] {
+              StageHarness b("waypoints", "{file: " + (dir / "bad.txt").string() + "}");
+            }).find("bad.txt:2: expected 'x y'"),
+            std::string::npos);
+  EXPECT_NE(plexus::testing::error_of([&] {
+              StageHarness b("waypoints", "{waypoints: [1, 2], file: " +
+                                              (dir / "tour.txt").string() + "}");
+            }).find("exactly one of the two"),
+            std::string::npos);
 }
 
 TEST(Waypoints, AnOddOrEmptyListIsAParameterError) {
