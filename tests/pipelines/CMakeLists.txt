@@ -11,3 +11,7 @@ plexus_add_test(NAME g1_pipeline_test SOURCES g1_pipeline_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/e2e/process.cpp)
 target_include_directories(g1_pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/e2e)
 target_compile_definitions(g1_pipeline_test PRIVATE PLEXUS_EXE="$<TARGET_FILE:plexus_cli>")
+plexus_add_test(NAME g1_mapping_test SOURCES g1_mapping_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/e2e/process.cpp)
+target_include_directories(g1_mapping_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/e2e)
+target_compile_definitions(g1_mapping_test PRIVATE PLEXUS_EXE="$<TARGET_FILE:plexus_cli>")

@@ -2,8 +2,9 @@
 // 20 x 20 m crop of the Willow Garage map (../shared/data/rosmaps/willow_full) with the most
 // free cells, inflated 0.5 m by costmap_2d's law (254 on obstacles, 253 within the inscribed
 // radius 0.2 m, 252·exp(−10·(d − 0.2)) out to 0.5 m, 0 beyond; unknown 255). Prints the median
-// ms per plan of the fast A* and of the textbook A*, and their ratio; then Google Benchmark's
-// per-plan loops.
+// ms per plan of the fast A* and of the textbook A*, and their ratio; then the same for the
+// whole map (1165 x 945, inflated the same way, 100 other random pairs from the same seed) beside
+// it; then Google Benchmark's per-plan loops (on the crop).
 //
 //   build/bench/astar_grid_bench
 #include <benchmark/benchmark.h>
@@ -27,18 +28,18 @@ constexpr int kSide = 400;
 constexpr double kInscribed = 0.2;
 constexpr double kInflation = 0.5;
 
-// The costmap of a crop of `map`, cost by the exact distance between cell centres to the
-// nearest occupied cell (brute force over the inflation radius).
-OccupancyGrid inflated_crop(const OccupancyGrid& map, int x0, int y0) {
-  OccupancyGrid g = OccupancyGrid::unknown(kSide, kSide, map.resolution,
+// The costmap of a w x h crop of `map` at (x0, y0), cost by the exact distance between cell
+// centres to the nearest occupied cell (brute force over the inflation radius).
+OccupancyGrid inflated_crop(const OccupancyGrid& map, int x0, int y0, int w, int h) {
+  OccupancyGrid g = OccupancyGrid::unknown(w, h, map.resolution,
                                            map.origin_x + x0 * map.resolution,
                                            map.origin_y + y0 * map.resolution);
-  for (int y = 0; y < kSide; ++y)
-    for (int x = 0; x < kSide; ++x) g.cells[g.index(x, y)] = map.cells[map.index(x0 + x, y0 + y)];
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) g.cells[g.index(x, y)] = map.cells[map.index(x0 + x, y0 + y)];
   std::vector<double> d(g.cells.size(), std::numeric_limits<double>::infinity());
   const int reach = static_cast<int>(std::ceil(kInflation / g.resolution));
-  for (int y = 0; y < kSide; ++y) {
-    for (int x = 0; x < kSide; ++x) {
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
       if (g.cells[g.index(x, y)] < 65) continue;
       for (int dy = -reach; dy <= reach; ++dy)
         for (int dx = -reach; dx <= reach; ++dx)
@@ -70,13 +71,26 @@ struct Problem {
   bool ok = false;
 };
 
+std::filesystem::path willow_yaml() {
+  return std::filesystem::path(PLEXUS_SHARED_DATA_DIR) / "rosmaps/willow_full/map.yaml";
+}
+
+// 100 random start/goal pairs, both passable, from the fixed seed 7.
+void draw_queries(Problem& p) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> ux(0, p.grid.width - 1), uy(0, p.grid.height - 1);
+  while (p.queries.size() < 100) {
+    const GridCell a{ux(rng), uy(rng)}, b{ux(rng), uy(rng)};
+    if (p.grid.passable(a.x, a.y) && p.grid.passable(b.x, b.y)) p.queries.push_back({a, b});
+  }
+  p.ok = true;
+}
+
 const Problem& problem() {
   static const Problem p = [] {
     Problem p;
-    const std::filesystem::path yaml =
-        std::filesystem::path(PLEXUS_SHARED_DATA_DIR) / "rosmaps/willow_full/map.yaml";
-    if (!std::filesystem::exists(yaml)) return p;
-    const OccupancyGrid map = plexus::read_ros_map(yaml);
+    if (!std::filesystem::exists(willow_yaml())) return p;
+    const OccupancyGrid map = plexus::read_ros_map(willow_yaml());
     int best_x = 0, best_y = 0;
     std::size_t best = 0;
     for (int y0 = 0; y0 + kSide <= map.height; y0 += 25) {
@@ -87,25 +101,32 @@ const Problem& problem() {
         if (free > best) best = free, best_x = x0, best_y = y0;
       }
     }
-    p.grid = traversal_from(inflated_crop(map, best_x, best_y), {});
+    p.grid = traversal_from(inflated_crop(map, best_x, best_y, kSide, kSide), {});
     std::printf("Willow Garage crop at cells (%d, %d), 400 x 400 at %.2f m\n", best_x, best_y,
                 map.resolution);
-    std::mt19937 rng(7);
-    std::uniform_int_distribution<int> u(0, kSide - 1);
-    while (p.queries.size() < 100) {
-      const GridCell a{u(rng), u(rng)}, b{u(rng), u(rng)};
-      if (p.grid.passable(a.x, a.y) && p.grid.passable(b.x, b.y)) p.queries.push_back({a, b});
-    }
-    p.ok = true;
+    draw_queries(p);
+    return p;
+  }();
+  return p;
+}
+
+// The whole Willow Garage map, inflated like the crop.
+const Problem& full_problem() {
+  static const Problem p = [] {
+    Problem p;
+    if (!std::filesystem::exists(willow_yaml())) return p;
+    const OccupancyGrid map = plexus::read_ros_map(willow_yaml());
+    p.grid = traversal_from(inflated_crop(map, 0, 0, map.width, map.height), {});
+    draw_queries(p);
     return p;
   }();
   return p;
 }
 
 template <class Plan>
-double median_ms(const Plan& plan) {
+double median_ms(const Problem& problem, const Plan& plan) {
   std::vector<double> ms;
-  for (const auto& [a, b] : problem().queries) {
+  for (const auto& [a, b] : problem.queries) {
     const auto t0 = std::chrono::steady_clock::now();
     plan(a, b);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
@@ -136,28 +157,39 @@ void BM_TextbookAStar(benchmark::State& state) {
 }
 BENCHMARK(BM_TextbookAStar)->Unit(benchmark::kMillisecond);
 
+// The figures of one problem: queries with a path, mean expansions, agreement, the medians.
+void print_problem(const Problem& problem, const char* label) {
+  AStarGrid planner;
+  int found = 0, differ = 0;
+  std::int64_t expansions = 0;
+  for (const auto& [a, b] : problem.queries) {
+    const PlanResult r = planner.plan(problem.grid, a, b);
+    const double c = textbook_astar(problem.grid, a, b);
+    found += r.status == PlanStatus::found;
+    expansions += r.expansions;
+    differ += std::abs((r.status == PlanStatus::found ? r.cost : -1.0) - c) > 1e-9 * (1 + c);
+  }
+  const double fast =
+      median_ms(problem, [&](GridCell a, GridCell b) { planner.plan(problem.grid, a, b); });
+  const double textbook =
+      median_ms(problem, [&](GridCell a, GridCell b) { textbook_astar(problem.grid, a, b); });
+  std::printf("%s100 queries: %d with a path, %lld expansions on average, %d costs differing "
+              "from the textbook A*\n", label, found, static_cast<long long>(expansions / 100),
+              differ);
+  std::printf("%smedian per plan: fast A* %.3f ms, textbook A* %.3f ms, ratio %.1f\n", label, fast,
+              textbook, textbook / fast);
+}
+
 void print_medians() {
   if (!problem().ok) {
     std::printf("../shared/data/rosmaps/willow_full is absent: nothing to measure\n");
     return;
   }
-  AStarGrid planner;
-  int found = 0, differ = 0;
-  std::int64_t expansions = 0;
-  for (const auto& [a, b] : problem().queries) {
-    const PlanResult r = planner.plan(problem().grid, a, b);
-    const double c = textbook_astar(problem().grid, a, b);
-    found += r.status == PlanStatus::found;
-    expansions += r.expansions;
-    differ += std::abs((r.status == PlanStatus::found ? r.cost : -1.0) - c) > 1e-9 * (1 + c);
-  }
-  const double fast = median_ms([&](GridCell a, GridCell b) { planner.plan(problem().grid, a, b); });
-  const double textbook =
-      median_ms([&](GridCell a, GridCell b) { textbook_astar(problem().grid, a, b); });
-  std::printf("100 queries: %d with a path, %lld expansions on average, %d costs differing from "
-              "the textbook A*\n", found, static_cast<long long>(expansions / 100), differ);
-  std::printf("median per plan: fast A* %.3f ms, textbook A* %.3f ms, ratio %.1f\n", fast,
-              textbook, textbook / fast);
+  print_problem(problem(), "");
+  const Problem& full = full_problem();
+  std::printf("Willow Garage full map, %d x %d at 0.05 m, inflated the same way\n",
+              full.grid.width, full.grid.height);
+  print_problem(full, "full map: ");
 }
 
 }  // namespace
