@@ -1,0 +1,247 @@
+// visual_odometry_stage.cpp — the visual_odometry and no_movement tracker stages (seed 002, IV
+// and V) and the plugin's manifest.
+//
+//   vo:    { use: visual_odometry, inputs: { color: cam.color, depth: cam.depth } }
+//   still: { use: no_movement, inputs: { pose: vo.pose }, params: { frames: 10 } }
+#include <cmath>
+#include <optional>
+#include <sstream>
+#include <utility>
+
+#include <opencv2/imgproc.hpp>
+
+#include "no_movement.hpp"
+#include "plexus/plexus.hpp"
+#include "plexus/plugin_export.hpp"
+#include "plexus/types/images.hpp"
+#include "plexus/types/pose.hpp"
+#include "visual_odometry.hpp"
+
+namespace plexus::trackers {
+namespace {
+
+constexpr const char* kOdomFrame = "odom";
+
+VisualOdometryParams read_vo_params(const plexus::Params& p) {
+  VisualOdometryParams v;
+  v.max_features = int(p.integer("max_features"));
+  v.quality_level = p.real("quality_level");
+  v.min_distance = p.real("min_distance");
+  v.refill_below = int(p.integer("refill_below"));
+  v.window = int(p.integer("window"));
+  v.pyramid_levels = int(p.integer("pyramid_levels"));
+  v.fb_threshold = p.real("fb_threshold");
+  v.f_threshold = p.real("f_threshold");
+  v.keyframe_min_tracks = int(p.integer("keyframe_min_tracks"));
+  v.min_depth = p.real("min_depth");
+  v.max_depth = p.real("max_depth");
+  v.rigid.iterations = int(p.integer("ransac_iterations"));
+  v.rigid.inlier_threshold = p.real("inlier_threshold");
+  v.rigid.min_inliers = int(p.integer("min_inliers"));
+  v.rigid.seed = std::uint64_t(p.integer("seed"));
+  if (v.refill_below > v.max_features)
+    throw plexus::ParamError("refill_below", "must not exceed max_features");
+  if (v.keyframe_min_tracks > v.max_features)
+    throw plexus::ParamError("keyframe_min_tracks", "must not exceed max_features");
+  if (v.min_depth >= v.max_depth)
+    throw plexus::ParamError("max_depth", "must be greater than min_depth");
+  if (v.window % 2 == 0) throw plexus::ParamError("window", "must be odd");
+  const auto& q = p.numbers("initial_pose");
+  const Eigen::Quaterniond rotation(q[6], q[3], q[4], q[5]);
+  if (!(rotation.norm() > 1e-9))
+    throw plexus::ParamError("initial_pose", "the quaternion (qx, qy, qz, qw) is zero");
+  v.initial = Eigen::Translation3d(q[0], q[1], q[2]) * rotation.normalized();
+  return v;
+}
+
+bool same_intrinsics(const plexus::PinholeIntrinsics& a, const plexus::PinholeIntrinsics& b) {
+  const auto close = [](double x, double y) { return std::abs(x - y) <= 1e-6 * (1 + std::abs(x)); };
+  return close(a.fx, b.fx) && close(a.fy, b.fy) && close(a.cx, b.cx) && close(a.cy, b.cy);
+}
+
+std::string describe(const cv::Mat& m, const plexus::PinholeIntrinsics& k) {
+  std::ostringstream s;
+  s << m.cols << "x" << m.rows << ", fx " << k.fx << " fy " << k.fy << " cx " << k.cx << " cy "
+    << k.cy;
+  return s.str();
+}
+
+class VisualOdometryStage final : public plexus::Stage {
+ public:
+  static plexus::StageContract contract() {
+    using plexus::ParamSpec;
+    namespace property = plexus::property;
+    const VisualOdometryParams d;
+    return plexus::ContractBuilder("visual_odometry", plexus::StageKind::tracker)
+        .doc("RGB-D visual odometry against a keyframe (seed 002, IV): Good Features to Track, "
+             "pyramidal Lucas-Kanade with a forward-backward check, outliers removed by a RANSAC "
+             "fundamental-matrix fit, tracks kept as long as they last and refilled below "
+             "`refill_below`; the features' 3-D points (depth back-projected with the "
+             "intrinsics) are fitted rigidly to their keyframe's by RANSAC on 3 points "
+             "(Kabsch), refit on the inliers; a new keyframe when fewer than "
+             "`keyframe_min_tracks` viable tracks remain. A frame whose fit fails keeps the last "
+             "pose and counts a failure; a new keyframe follows unless the fit lacked depth "
+             "(then the next frame with depth recovers the motion from the same keyframe). The covariance is the keyframe's "
+             "plus the fit's sigma² (JᵀJ)⁻¹, sigma² from the inlier residuals.")
+        .input<plexus::ColorImage>("color", "the colour image (CV_8UC3, BGR)")
+        .input<plexus::DepthImage>("depth", "the depth registered to the colour image: same size "
+                                            "and intrinsics")
+        .output<plexus::Pose>("pose", "the camera's pose in the odometry frame \"odom\" (the "
+                                      "start, or initial_pose); covariance over (x, y, z, and a "
+                                      "small rotation vector in odom axes)")
+            .has(property::frame, kOdomFrame)
+            .has(property::sensor_frame, "camera")
+        .param(ParamSpec::integer("max_features", d.max_features).range(10, 5000)
+                   .doc("tracks kept at most"))
+        .param(ParamSpec::real("quality_level", d.quality_level).range(1e-4, 1)
+                   .doc("goodFeaturesToTrack's quality level (relative to the best corner)"))
+        .param(ParamSpec::real("min_distance", d.min_distance).unit("px").range(1, 100)
+                   .doc("smallest distance between features"))
+        .param(ParamSpec::integer("refill_below", d.refill_below).range(0, 5000)
+                   .doc("new features are detected when fewer tracks than this remain"))
+        .param(ParamSpec::integer("window", d.window).unit("px").range(5, 101)
+                   .doc("Lucas-Kanade window side (odd)"))
+        .param(ParamSpec::integer("pyramid_levels", d.pyramid_levels).range(0, 6)
+                   .doc("Lucas-Kanade pyramid levels above the image"))
+        .param(ParamSpec::real("fb_threshold", d.fb_threshold).unit("px").range(0.01, 20)
+                   .doc("largest forward-backward tracking error kept"))
+        .param(ParamSpec::real("f_threshold", d.f_threshold).unit("px").range(0.01, 20)
+                   .doc("fundamental-matrix RANSAC: largest distance to the epipolar line"))
+        .param(ParamSpec::integer("keyframe_min_tracks", d.keyframe_min_tracks).range(3, 5000)
+                   .doc("a new keyframe when fewer viable tracks (with a 3-D point in the "
+                        "keyframe, rigid inliers) remain"))
+        .param(ParamSpec::real("min_depth", d.min_depth).unit("m").range(0, 100)
+                   .doc("nearer depth counts as no return"))
+        .param(ParamSpec::real("max_depth", d.max_depth).unit("m").range(0, 100)
+                   .doc("farther depth counts as no return"))
+        .param(ParamSpec::integer("ransac_iterations", d.rigid.iterations).range(1, 100000)
+                   .doc("rigid RANSAC hypotheses (3 pairs each)"))
+        .param(ParamSpec::real("inlier_threshold", d.rigid.inlier_threshold).unit("m")
+                   .range(1e-4, 1).doc("rigid RANSAC: largest 3-D residual of an inlier"))
+        .param(ParamSpec::integer("min_inliers", d.rigid.min_inliers).range(3, 5000)
+                   .doc("fewer rigid inliers: the frame fails"))
+        .param(ParamSpec::integer("seed", 1).range(0, 1000000000)
+                   .doc("the rigid RANSAC sampler's seed (runs are deterministic)"))
+        .param(ParamSpec::integer("failures_reported_after", 3).range(1, 1000)
+                   .doc("this many failed frames in a row count one `failure_runs`"))
+        .param(ParamSpec::numbers("initial_pose", {0, 0, 0, 0, 0, 0, 1}).size(7)
+                   .doc("odom from camera at the first frame: tx ty tz (m) qx qy qz qw, TUM's "
+                        "order"))
+        .check(plexus::check_by_throwing([](const plexus::Params& p) { read_vo_params(p); }))
+        .build();
+  }
+
+  void configure(const plexus::Params& params) override {
+    vo_.emplace(read_vo_params(params));
+    report_after_ = int(params.integer("failures_reported_after"));
+  }
+
+  void process(plexus::StageContext& ctx) override {
+    const auto color = ctx.input<plexus::ColorImage>("color");
+    const auto depth = ctx.input<plexus::DepthImage>("depth");
+    const std::string who = "visual_odometry '" + ctx.stage_id() + "'";
+    if (color->image.empty() || color->image.type() != CV_8UC3)
+      throw plexus::Error(who + ": the colour image is empty or not CV_8UC3 (BGR)");
+    if (depth->depth.empty()) throw plexus::Error(who + ": the depth image is empty");
+    if (color->image.size() != depth->depth.size() ||
+        !same_intrinsics(color->intrinsics, depth->intrinsics))
+      throw plexus::Error(who + ": the depth (" + describe(depth->depth, depth->intrinsics) +
+                          ") is not registered to the colour image (" +
+                          describe(color->image, color->intrinsics) +
+                          "): give a depth registered to the colour camera, same size and "
+                          "intrinsics");
+    const plexus::PinholeIntrinsics& k = color->intrinsics;
+    if (!(k.fx > 0 && k.fy > 0)) throw plexus::Error(who + ": the focal lengths are not positive");
+    cv::Mat gray;
+    cv::cvtColor(color->image, gray, cv::COLOR_BGR2GRAY);
+    cv::Mat metres;
+    try {
+      metres = depth_in_metres(*depth);
+    } catch (const plexus::Error& e) {
+      throw plexus::Error(who + ": " + e.what());
+    }
+    const VoFrame f = vo_->process(gray, metres, k);
+
+    plexus::Results& r = ctx.results();
+    r.record("tracks", f.tracks);
+    r.record("viable", f.viable);
+    r.record("inliers", f.inliers);
+    if (f.inliers > 0) r.record("rms", f.rms);
+    r.count("keyframes", f.new_keyframe ? 1 : 0);
+    r.count("failures", f.failed ? 1 : 0);
+    run_ = f.failed ? run_ + 1 : 0;
+    if (run_ == report_after_) r.count("failure_runs");
+    if (run_ > longest_run_) {
+      longest_run_ = run_;
+      r.set("longest_failure_run", double(longest_run_));
+    }
+
+    plexus::Pose pose;
+    pose.world_from_sensor = f.odom_from_camera;
+    pose.covariance = f.covariance;
+    pose.frame_id = kOdomFrame;
+    pose.sensor_frame_id = "camera";
+    pose.stamp = color->stamp;
+    ctx.output("pose", std::move(pose));
+  }
+
+ private:
+  std::optional<VisualOdometry> vo_;
+  int report_after_ = 3;
+  int run_ = 0;
+  int longest_run_ = 0;
+};
+
+class NoMovementStage final : public plexus::Stage {
+ public:
+  static plexus::StageContract contract() {
+    using plexus::ParamSpec;
+    return plexus::ContractBuilder("no_movement", plexus::StageKind::tracker)
+        .doc("Reports \"no movement\" (seed 002, V: docking takes its final measurement only "
+             "when visual odometry reports no movement) when the last `frames` poses all lie "
+             "within `translation` and `rotation` of the newest. A tracker: it keeps a window "
+             "of poses and emits its decision on every tick for a planner or a sink.")
+        .input<plexus::Pose>("pose", "a pose stream, e.g. visual_odometry's")
+        .output<NoMovement>("no_movement", "the decision, how long it has held, and the "
+                                           "window's largest translation and rotation")
+        .param(ParamSpec::integer("frames", 10).range(2, 100000)
+                   .doc("N: the poses the decision looks at; none is still before N arrived"))
+        .param(ParamSpec::real("translation", 0.01).unit("m").range(0, 10)
+                   .doc("largest distance from the newest pose that still counts as no movement"))
+        .param(ParamSpec::real("rotation", 0.01).unit("rad").range(0, 3.15)
+                   .doc("largest rotation angle from the newest pose that still counts"))
+        .build();
+  }
+
+  void configure(const plexus::Params& p) override {
+    detector_.emplace(int(p.integer("frames")), p.real("translation"), p.real("rotation"));
+  }
+
+  void process(plexus::StageContext& ctx) override {
+    const auto pose = ctx.input<plexus::Pose>("pose");
+    plexus::require_valid(*pose, "no_movement '" + ctx.stage_id() + "'");
+    NoMovement m = detector_->update(*pose);
+    ctx.results().count("no_movement_frames", m.still ? 1 : 0);
+    if (m.still && m.still_frames == 1) ctx.results().count("stops");
+    ctx.results().record("translation", m.translation);
+    ctx.results().record("rotation", m.rotation);
+    ctx.output("no_movement", std::move(m));
+  }
+
+ private:
+  std::optional<NoMovementDetector> detector_;
+};
+
+PluginManifest manifest() {
+  PluginManifest m("visual_odometry");
+  m.stage<VisualOdometryStage>();
+  m.stage<NoMovementStage>();
+  m.port_type<NoMovement>("no_movement's decision: still (the last N poses within the "
+                          "thresholds), still_frames, window, translation (m), rotation (rad)");
+  return m;
+}
+
+}  // namespace
+}  // namespace plexus::trackers
+
+PLEXUS_PLUGIN(plexus::trackers::manifest)

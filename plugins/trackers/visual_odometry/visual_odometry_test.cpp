@@ -1,0 +1,431 @@
+// visual_odometry_test.cpp — the rigid RANSAC fit, visual_odometry on a rendered textured room
+// of known motion, its registration check, no_movement's window, and the real TUM fr1/rpy frames.
+//
+//   ctest --test-dir build -R visual_odometry_test --output-on-failure
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "no_movement.hpp"
+#include "plexus/testing/gtest.hpp"
+#include "plexus/types/images.hpp"
+#include "plexus/types/pose.hpp"
+#include "visual_odometry.hpp"
+
+namespace plexus::trackers {
+namespace {
+
+using plexus::testing::StageHarness;
+
+double angle_of(const Eigen::Matrix3d& R) { return std::abs(Eigen::AngleAxisd(R).angle()); }
+
+// A closed room of textured planes (camera optical axes: x right, y down, z forward), rendered
+// exactly by ray casting: each pixel's depth is its ray's nearest plane, its grey level the
+// plane's blurred random texture at the hit point (1 cm texels, wrapped).
+class TexturedRoom {
+ public:
+  TexturedRoom() {
+    texture_.create(1024, 1024, CV_8UC1);
+    cv::RNG rng(7);
+    rng.fill(texture_, cv::RNG::UNIFORM, 0, 256);
+    cv::GaussianBlur(texture_, texture_, cv::Size(0, 0), 2.0);
+    cv::normalize(texture_, texture_, 0, 255, cv::NORM_MINMAX);
+    // normal n, offset c (n·x = c), in-plane axes a, b, texture offset
+    planes_ = {{{0, 0, 1}, 3.0, {1, 0, 0}, {0, 1, 0}, 0},
+               {{1, 0, 0}, 3.0, {0, 0, 1}, {0, 1, 0}, 200},
+               {{1, 0, 0}, -3.0, {0, 0, 1}, {0, 1, 0}, 400},
+               {{0, 0, 1}, -3.0, {1, 0, 0}, {0, 1, 0}, 500},
+               {{0, 1, 0}, 1.0, {1, 0, 0}, {0, 0, 1}, 600},
+               {{0, 1, 0}, -1.5, {1, 0, 0}, {0, 0, 1}, 800}};
+  }
+
+  // The colour (BGR) and depth (CV_32FC1, metres) seen from world_from_camera.
+  void render(const Eigen::Isometry3d& world_from_camera, const PinholeIntrinsics& k, int w,
+              int h, ColorImage& color, DepthImage& depth) const {
+    cv::Mat mapx(h, w, CV_32FC1), mapy(h, w, CV_32FC1), z(h, w, CV_32FC1);
+    const Eigen::Vector3d o = world_from_camera.translation();
+    const Eigen::Matrix3d R = world_from_camera.linear();
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        const Eigen::Vector3d d = R * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1);
+        double best = 1e9;
+        const Plane* hit = nullptr;
+        for (const Plane& p : planes_) {
+          const double nd = p.n.dot(d);
+          if (std::abs(nd) < 1e-12) continue;
+          const double t = (p.c - p.n.dot(o)) / nd;
+          if (t > 1e-6 && t < best) {
+            best = t;
+            hit = &p;
+          }
+        }
+        const Eigen::Vector3d X = o + best * d;
+        const double s = X.dot(hit->a) * 100.0 + hit->offset;
+        const double q = X.dot(hit->b) * 100.0 + hit->offset;
+        mapx.at<float>(v, u) = float(s - 1024.0 * std::floor(s / 1024.0));
+        mapy.at<float>(v, u) = float(q - 1024.0 * std::floor(q / 1024.0));
+        z.at<float>(v, u) = float(best);
+      }
+    cv::Mat gray;
+    cv::remap(texture_, gray, mapx, mapy, cv::INTER_LINEAR, cv::BORDER_WRAP);
+    cv::cvtColor(gray, color.image, cv::COLOR_GRAY2BGR);
+    color.intrinsics = k;
+    depth.depth = z;
+    depth.intrinsics = k;
+  }
+
+ private:
+  struct Plane {
+    Eigen::Vector3d n;
+    double c;
+    Eigen::Vector3d a, b;
+    double offset;
+  };
+  cv::Mat texture_;
+  std::vector<Plane> planes_;
+};
+
+const PinholeIntrinsics kVga{525, 525, 319.5, 239.5};
+
+// Runs visual_odometry over `frames` rendered views, the camera's pose at frame i being
+// motion(i); returns the largest translation and rotation error against it.
+struct SyntheticRun {
+  double max_translation_error = 0;
+  double max_rotation_error = 0;
+  std::int64_t keyframes = 0;
+  std::int64_t failures = 0;
+  Eigen::Isometry3d last = Eigen::Isometry3d::Identity();
+};
+template <class Motion>
+SyntheticRun run_synthetic(int frames, Motion motion, const std::string& params = "{}") {
+  TexturedRoom room;
+  StageHarness vo("visual_odometry", params);
+  SyntheticRun out;
+  for (int i = 0; i < frames; ++i) {
+    ColorImage color;
+    DepthImage depth;
+    const Eigen::Isometry3d truth = motion(i);
+    room.render(truth, kVga, 640, 480, color, depth);
+    color.stamp = depth.stamp = i / 30.0;
+    vo.set_input("color", color);
+    vo.set_input("depth", depth);
+    vo.run();
+    const auto pose = vo.output<Pose>("pose");
+    EXPECT_EQ(pose->frame_id, "odom");
+    EXPECT_EQ(pose->sensor_frame_id, "camera");
+    EXPECT_DOUBLE_EQ(pose->stamp, i / 30.0);
+    EXPECT_TRUE(pose->covariance.allFinite());
+    const Eigen::Isometry3d error = truth.inverse() * pose->world_from_sensor;
+    out.max_translation_error = std::max(out.max_translation_error, error.translation().norm());
+    out.max_rotation_error = std::max(out.max_rotation_error, angle_of(error.linear()));
+    out.last = pose->world_from_sensor;
+  }
+  std::cout << frames << " frames: max error " << out.max_translation_error << " m, "
+            << out.max_rotation_error * 180 / M_PI << " deg\n";
+  const auto& counters = vo.results().counters();
+  out.keyframes = counters.count("keyframes") ? counters.at("keyframes") : 0;
+  out.failures = counters.count("failures") ? counters.at("failures") : 0;
+  return out;
+}
+
+Eigen::Isometry3d walk(int i) {
+  // forward 2 cm, right 0.5 cm, yaw 0.5° and a 0.2° roll sway per frame
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(0.005 * i, 0.0, 0.02 * i);
+  T.linear() = (Eigen::AngleAxisd(0.5 * M_PI / 180 * i, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(0.2 * M_PI / 180 * std::sin(0.5 * i), Eigen::Vector3d::UnitZ()))
+                   .toRotationMatrix();
+  return T;
+}
+
+TEST(RigidRansac, RecoversAKnownTransformWithThirtyPercentOutliersExactly) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> coord(-2, 2);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.3, -1.2, 2.5);
+  std::vector<Eigen::Vector3d> from, to;
+  for (int i = 0; i < 100; ++i) {
+    const Eigen::Vector3d p(coord(rng), coord(rng), coord(rng) + 3);
+    from.push_back(p);
+    if (i % 10 < 3) {  // 30 outliers, each at least 0.5 m off
+      Eigen::Vector3d off(coord(rng), coord(rng), coord(rng));
+      off = off.normalized() * (0.5 + std::abs(coord(rng)));
+      to.push_back(T * p + off);
+    } else {
+      to.push_back(T * p);
+    }
+  }
+  RigidRansacParams params;
+  params.inlier_threshold = 0.01;
+  const RigidRansacResult r = ransac_rigid(from, to, params);
+  ASSERT_TRUE(r.ok);
+  EXPECT_LT((r.to_from_from.matrix() - T.matrix()).cwiseAbs().maxCoeff(), 1e-6);
+  ASSERT_EQ(r.inliers.size(), 70u);
+  for (int i : r.inliers) EXPECT_GE(i % 10, 3) << i;
+  EXPECT_LT(r.rms, 1e-9);
+  EXPECT_TRUE(r.covariance.allFinite());
+  EXPECT_GT(r.covariance.diagonal().minCoeff(), 0);
+}
+
+TEST(RigidRansac, FailsOnTooFewOrCollinearPoints) {
+  std::vector<Eigen::Vector3d> line;
+  for (int i = 0; i < 20; ++i) line.push_back(Eigen::Vector3d(0.1 * i, 0, 1));
+  EXPECT_FALSE(ransac_rigid(line, line, {}).ok);
+  const std::vector<Eigen::Vector3d> two{{0, 0, 1}, {1, 0, 1}};
+  EXPECT_FALSE(ransac_rigid(two, two, {}).ok);
+}
+
+TEST(VisualOdometry, FollowsAKnownMotionThroughATexturedRoom) {
+  const SyntheticRun r = run_synthetic(20, walk);
+  // 20 frames: 0.39 m and 9.5° of motion
+  EXPECT_LT(r.max_translation_error, 0.01);
+  EXPECT_LT(r.max_rotation_error, 0.3 * M_PI / 180);
+  EXPECT_EQ(r.failures, 0);
+}
+
+TEST(VisualOdometry, StartsNewKeyframesWhenTracksThinOut) {
+  // a pan of 3° per frame: after 25 frames (72°) the first view is gone
+  const auto pan = [](int i) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(3.0 * M_PI / 180 * i, Eigen::Vector3d::UnitY())
+                     .toRotationMatrix();
+    return T;
+  };
+  const SyntheticRun r = run_synthetic(25, pan);
+  EXPECT_GE(r.keyframes, 3);
+  EXPECT_EQ(r.failures, 0);
+  EXPECT_LT(r.max_rotation_error, 1.0 * M_PI / 180);
+  EXPECT_LT(r.max_translation_error, 0.03);
+  EXPECT_NEAR(angle_of(r.last.linear()), 72 * M_PI / 180, 1.0 * M_PI / 180);
+}
+
+TEST(VisualOdometry, StartsAtTheInitialPose) {
+  StageHarness vo("visual_odometry", "{initial_pose: [1, 2, 3, 0, 0, 0.7071067811865476, "
+                                     "0.7071067811865476]}");
+  TexturedRoom room;
+  ColorImage color;
+  DepthImage depth;
+  room.render(Eigen::Isometry3d::Identity(), kVga, 640, 480, color, depth);
+  vo.set_input("color", color);
+  vo.set_input("depth", depth);
+  vo.run();
+  const auto pose = vo.output<Pose>("pose");
+  EXPECT_TRUE(pose->world_from_sensor.translation().isApprox(Eigen::Vector3d(1, 2, 3)));
+  EXPECT_NEAR(Eigen::AngleAxisd(pose->world_from_sensor.linear()).angle(), M_PI / 2, 1e-9);
+}
+
+TEST(VisualOdometry, AFrameWithoutDepthKeepsTheLastPoseAndCountsAFailure) {
+  TexturedRoom room;
+  StageHarness vo("visual_odometry", "{failures_reported_after: 2}");
+  Eigen::Isometry3d last = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < 6; ++i) {
+    ColorImage color;
+    DepthImage depth;
+    room.render(walk(i), kVga, 640, 480, color, depth);
+    if (i >= 2 && i <= 4) depth.depth.setTo(0);  // three frames with no return
+    vo.set_input("color", color);
+    vo.set_input("depth", depth);
+    vo.run();
+    const Eigen::Isometry3d pose = vo.output<Pose>("pose")->world_from_sensor;
+    if (i >= 2 && i <= 4) {
+      EXPECT_TRUE(pose.isApprox(last)) << i;
+    } else {
+      EXPECT_LT((walk(i).inverse() * pose).translation().norm(), 0.005) << i;
+    }
+    last = pose;
+  }
+  const auto& counters = vo.results().counters();
+  EXPECT_EQ(counters.at("failures"), 3);
+  EXPECT_EQ(counters.at("failure_runs"), 1);
+  EXPECT_EQ(std::get<double>(vo.results().summaries().at("longest_failure_run")), 3.0);
+}
+
+std::string run_error(const ColorImage& color, const DepthImage& depth) {
+  StageHarness vo("visual_odometry");
+  vo.set_input("color", color);
+  vo.set_input("depth", depth);
+  try {
+    vo.run();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(VisualOdometry, RefusesADepthNotRegisteredToTheColour) {
+  TexturedRoom room;
+  ColorImage color;
+  DepthImage depth;
+  room.render(Eigen::Isometry3d::Identity(), kVga, 640, 480, color, depth);
+  DepthImage small = depth;
+  cv::resize(depth.depth, small.depth, cv::Size(320, 240), 0, 0, cv::INTER_NEAREST);
+  const std::string size = run_error(color, small);
+  EXPECT_NE(size.find("is not registered to the colour image"), std::string::npos) << size;
+  EXPECT_NE(size.find("320x240"), std::string::npos) << size;
+  EXPECT_NE(size.find("640x480"), std::string::npos) << size;
+  DepthImage other = depth;
+  other.intrinsics.fx = 570;
+  const std::string intrinsics = run_error(color, other);
+  EXPECT_NE(intrinsics.find("is not registered"), std::string::npos) << intrinsics;
+  EXPECT_EQ(run_error(color, depth), "");
+}
+
+TEST(VisualOdometry, RefusesContradictoryParameters) {
+  EXPECT_NE(plexus::testing::params_error("visual_odometry", "{max_features: 100}")
+                .find("refill_below"), std::string::npos);
+  EXPECT_NE(plexus::testing::params_error("visual_odometry", "{min_depth: 3, max_depth: 2}")
+                .find("max_depth"), std::string::npos);
+  EXPECT_EQ(plexus::testing::params_error("visual_odometry", "{}"), "");
+}
+
+Pose pose_at(double x, double yaw, double stamp) {
+  Pose p;
+  p.frame_id = "odom";
+  p.sensor_frame_id = "camera";
+  p.stamp = stamp;
+  p.world_from_sensor = Eigen::Translation3d(x, 0, 0) *
+                        Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
+  return p;
+}
+
+TEST(NoMovement, FiresOnlyAfterNStillFrames) {
+  StageHarness still("no_movement", "{frames: 5, translation: 0.01, rotation: 0.01}");
+  std::vector<bool> decisions;
+  std::vector<Pose> poses;
+  for (int i = 0; i < 3; ++i) poses.push_back(pose_at(0.04 * i, 0, i));       // walking
+  for (int i = 0; i < 8; ++i) poses.push_back(pose_at(0.1 + 0.001 * (i % 2), 0.002, 3 + i));
+  poses.push_back(pose_at(0.1, 0.05, 11));                                     // a turn
+  for (const Pose& p : poses) {
+    still.set_input("pose", p);
+    still.run();
+    decisions.push_back(still.output<NoMovement>("no_movement")->still);
+  }
+  // still poses are 3..10: the window of 5 holds only them from frame 7 on
+  const std::vector<bool> expected{false, false, false, false, false, false, false,
+                                   true,  true,  true,  true,  false};
+  EXPECT_EQ(decisions, expected);
+  EXPECT_EQ(still.results().counters().at("no_movement_frames"), 4);
+  EXPECT_EQ(still.results().counters().at("stops"), 1);
+}
+
+TEST(NoMovement, NeedsAFullWindow) {
+  NoMovementDetector d(3, 0.01, 0.01);
+  EXPECT_FALSE(d.update(pose_at(0, 0, 0)).still);
+  EXPECT_FALSE(d.update(pose_at(0, 0, 1)).still);
+  const NoMovement m = d.update(pose_at(0, 0, 2));
+  EXPECT_TRUE(m.still);
+  EXPECT_EQ(m.still_frames, 1);
+  EXPECT_EQ(m.seen, 3);
+}
+
+// TUM ground truth: stamp → world_from_camera, interpolated linearly / by slerp.
+struct GroundTruth {
+  std::map<double, Eigen::Isometry3d> poses;
+  Eigen::Isometry3d at(double t) const {
+    auto hi = poses.lower_bound(t);
+    if (hi == poses.begin()) return hi->second;
+    auto lo = std::prev(hi);
+    if (hi == poses.end()) return lo->second;
+    const double a = (t - lo->first) / (hi->first - lo->first);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = (1 - a) * lo->second.translation() + a * hi->second.translation();
+    T.linear() = Eigen::Quaterniond(lo->second.linear())
+                     .slerp(a, Eigen::Quaterniond(hi->second.linear()))
+                     .toRotationMatrix();
+    return T;
+  }
+};
+
+TEST(VisualOdometry, TumFr1RpyStaysCloseToTheGroundTruth) {
+  PLEXUS_REQUIRE_SHARED_DATA(dir, "tum_fr1_rpy");
+  GroundTruth gt;
+  {
+    std::ifstream in(dir / "groundtruth.txt");
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream s(line);
+      double t, x, y, z, qx, qy, qz, qw;
+      s >> t >> x >> y >> z >> qx >> qy >> qz >> qw;
+      gt.poses[t] = Eigen::Translation3d(x, y, z) * Eigen::Quaterniond(qw, qx, qy, qz);
+    }
+  }
+  std::ifstream assoc(dir / "associations.txt");
+  std::string line;
+  const PinholeIntrinsics fr1{517.3, 516.5, 318.6, 255.3};
+  StageHarness vo("visual_odometry");
+  Eigen::Isometry3d first_gt = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d previous_gt, previous_est;
+  double sq_t = 0, sq_r = 0, sq_rel_t = 0, sq_rel_r = 0, max_t = 0, max_r = 0;
+  int n = 0;
+  double last_stamp = 0;
+  while (std::getline(assoc, line)) {
+    std::istringstream s(line);
+    double rgb_t, depth_t;
+    std::string rgb_file, depth_file;
+    if (!(s >> rgb_t >> rgb_file >> depth_t >> depth_file)) continue;
+    ColorImage color;
+    color.image = cv::imread((dir / rgb_file).string(), cv::IMREAD_COLOR);
+    color.intrinsics = fr1;
+    color.stamp = rgb_t;
+    DepthImage depth;
+    depth.depth = cv::imread((dir / depth_file).string(), cv::IMREAD_UNCHANGED);
+    depth.depth_scale = 5000;
+    depth.intrinsics = fr1;
+    depth.stamp = depth_t;
+    ASSERT_FALSE(color.image.empty() || depth.depth.empty()) << rgb_file;
+    vo.set_input("color", color);
+    vo.set_input("depth", depth);
+    vo.run();
+    const Eigen::Isometry3d est = vo.output<Pose>("pose")->world_from_sensor;
+    const Eigen::Isometry3d truth_world = gt.at(rgb_t);
+    if (n == 0) first_gt = truth_world;
+    const Eigen::Isometry3d truth = first_gt.inverse() * truth_world;
+    const Eigen::Isometry3d e = truth.inverse() * est;
+    sq_t += e.translation().squaredNorm();
+    sq_r += std::pow(angle_of(e.linear()), 2);
+    max_t = std::max(max_t, e.translation().norm());
+    max_r = std::max(max_r, angle_of(e.linear()));
+    if (n > 0) {
+      const Eigen::Isometry3d rel =
+          (previous_gt.inverse() * truth).inverse() * (previous_est.inverse() * est);
+      sq_rel_t += rel.translation().squaredNorm();
+      sq_rel_r += std::pow(angle_of(rel.linear()), 2);
+    }
+    last_stamp = rgb_t;
+    previous_gt = truth;
+    previous_est = est;
+    ++n;
+  }
+  ASSERT_EQ(n, 40);
+  const double rmse_t = std::sqrt(sq_t / n), rmse_r = std::sqrt(sq_r / n) * 180 / M_PI;
+  const double rpe_t = std::sqrt(sq_rel_t / (n - 1));
+  const double rpe_r = std::sqrt(sq_rel_r / (n - 1)) * 180 / M_PI;
+  const Eigen::Isometry3d total = first_gt.inverse() * gt.at(last_stamp);
+  std::cout << "tum_fr1_rpy, " << n << " frames, ground-truth motion "
+            << total.translation().norm() << " m, " << angle_of(total.linear()) * 180 / M_PI
+            << " deg\n  aligned at the first frame: RMSE " << rmse_t << " m, " << rmse_r
+            << " deg; max " << max_t << " m, " << max_r * 180 / M_PI
+            << " deg\n  frame to frame: RMSE " << rpe_t << " m, " << rpe_r << " deg\n  keyframes "
+            << vo.results().counters().at("keyframes") << ", failures "
+            << (vo.results().counters().count("failures") ? vo.results().counters().at("failures")
+                                                          : 0)
+            << ", inliers mean " << vo.results().series().at("inliers").mean() << "\n";
+  // measured: 0.025 m, 2.2 deg aligned; 0.008 m, 0.40 deg frame to frame
+  EXPECT_LT(rmse_t, 0.05);
+  EXPECT_LT(rmse_r, 4.0);
+  EXPECT_LT(rpe_t, 0.02);
+  EXPECT_LT(rpe_r, 1.0);
+}
+
+}  // namespace
+}  // namespace plexus::trackers
