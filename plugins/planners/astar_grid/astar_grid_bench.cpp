@@ -4,7 +4,9 @@
 // radius 0.2 m, 252·exp(−10·(d − 0.2)) out to 0.5 m, 0 beyond; unknown 255). Prints the median
 // ms per plan of the fast A* and of the textbook A*, and their ratio; then the same for the
 // whole map (1165 x 945, inflated the same way, 100 other random pairs from the same seed) beside
-// it; then Google Benchmark's per-plan loops (on the crop).
+// it; then the heading lattice (8 headings, turn cost 0.3 m = 6 cells, goal heading free, the
+// start yaws random from the same seed) on the crop's pairs; then Google Benchmark's per-plan
+// loops (on the crop).
 //
 //   build/bench/astar_grid_bench
 #include <benchmark/benchmark.h>
@@ -157,6 +159,17 @@ void BM_TextbookAStar(benchmark::State& state) {
 }
 BENCHMARK(BM_TextbookAStar)->Unit(benchmark::kMillisecond);
 
+void BM_HeadingLattice(benchmark::State& state) {
+  if (!problem().ok) return state.SkipWithError("../shared/data/rosmaps/willow_full is absent");
+  AStarGrid planner(MotionModel::heading_lattice, {8, 6.0, GoalHeading::free, 0.0});
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& [a, b] = problem().queries[i++ % problem().queries.size()];
+    benchmark::DoNotOptimize(planner.plan(problem().grid, a, b, 0.0));
+  }
+}
+BENCHMARK(BM_HeadingLattice)->Unit(benchmark::kMillisecond);
+
 // The figures of one problem: queries with a path, mean expansions, agreement, the medians.
 void print_problem(const Problem& problem, const char* label) {
   AStarGrid planner;
@@ -180,12 +193,49 @@ void print_problem(const Problem& problem, const char* label) {
               textbook, textbook / fast);
 }
 
+// The heading lattice on the crop's pairs: median ms, expansions, turns, against the 8-connected.
+void print_lattice(const Problem& problem) {
+  AStarGrid eight;
+  AStarGrid lattice(MotionModel::heading_lattice, {8, 6.0, GoalHeading::free, 0.0});
+  std::mt19937 rng(7);
+  std::vector<double> yaws;
+  for (std::size_t i = 0; i < problem.queries.size(); ++i)
+    yaws.push_back(std::uniform_real_distribution<double>(-M_PI, M_PI)(rng));
+  int found = 0;
+  std::int64_t expansions = 0, turns = 0, segments_eight = 0, segments_lattice = 0;
+  double longer = 0.0;
+  for (std::size_t i = 0; i < problem.queries.size(); ++i) {
+    const auto& [a, b] = problem.queries[i];
+    const PlanResult r = lattice.plan(problem.grid, a, b, yaws[i]);
+    expansions += r.expansions;
+    if (r.status != PlanStatus::found) continue;
+    ++found;
+    turns += r.turns;
+    const PlanResult e = eight.plan(problem.grid, a, b);
+    segments_eight += static_cast<std::int64_t>(straight_segments(e.cells).size());
+    segments_lattice += static_cast<std::int64_t>(straight_segments(r.cells).size());
+    longer += r.length / std::max(e.length, 1e-9);
+  }
+  std::size_t i = 0;
+  const double ms = median_ms(problem, [&](GridCell a, GridCell b) {
+    lattice.plan(problem.grid, a, b, yaws[i++ % yaws.size()]);
+  });
+  std::printf("heading lattice (8 headings, turn 0.3 m): %d with a path, %lld expansions on "
+              "average, %.1f turns of 45 deg per path; straight segments per path %.1f "
+              "(8-connected %.1f); length / 8-connected length %.3f\n", found,
+              static_cast<long long>(expansions / 100), found ? double(turns) / found : 0.0,
+              found ? double(segments_lattice) / found : 0.0,
+              found ? double(segments_eight) / found : 0.0, found ? longer / found : 0.0);
+  std::printf("median per plan: heading lattice %.3f ms\n", ms);
+}
+
 void print_medians() {
   if (!problem().ok) {
     std::printf("../shared/data/rosmaps/willow_full is absent: nothing to measure\n");
     return;
   }
   print_problem(problem(), "");
+  print_lattice(problem());
   const Problem& full = full_problem();
   std::printf("Willow Garage full map, %d x %d at 0.05 m, inflated the same way\n",
               full.grid.width, full.grid.height);

@@ -39,7 +39,11 @@ class AStarGridStage final : public Stage {
              "one. Plans when the goal changes, when there is no path yet, and when a new grid "
              "blocks the kept path; otherwise it emits the kept path again. A start or goal "
              "outside the grid or in an obstacle, and a goal it cannot reach, emit no path and "
-             "count under status.<why>.")
+             "count under status.<why>. With motion_model heading_lattice it searches (x, y, "
+             "heading) instead (seed 002 §IV, Hubo's walking: straight ahead one cell or turn "
+             "in place by one heading step at turn_cost per 45°), the start heading the start's "
+             "yaw. `subgoals` cuts the path into straight segments: walk it as turn in place to "
+             "the next subgoal's yaw when the position stays, else walk straight to it.")
         .input<OccupancyGrid>("grid", "the map; a value equal (the same pointer) to the last "
                                       "tick's is not converted again")
         .input<Goal>("goal", "where to go, in the grid's frame")
@@ -50,6 +54,36 @@ class AStarGridStage final : public Stage {
                       "start and the last at the goal; length in m; cost = the A* cost in "
                       "cells × resolution (m, weighted)")
             .has_like(property::frame, "goal")
+        .output<Path>("subgoals",
+                      "the start (its yaw), then each straight segment's first and last pose "
+                      "with the segment's direction as yaw (a turn in place: two poses at one "
+                      "place), then the goal when its yaw differs; length and cost as the path's")
+            .has_like(property::frame, "goal")
+        .param(ParamSpec::choice("motion_model", "eight_connected",
+                                 {"eight_connected", "heading_lattice"})
+                   .doc("eight_connected: a cell's 8 neighbours; heading_lattice: states (x, y, "
+                        "heading), straight ahead one cell or turn in place"))
+        .param(ParamSpec::integer("headings", 8)
+                   .range(4, 8)
+                   .doc("heading_lattice: 8 (multiples of 45°) or 4 (of 90°)"))
+        .param(ParamSpec::real("turn_cost", 0.3)
+                   .unit("m")
+                   .range(0.0, 100.0)
+                   .doc("heading_lattice: the cost of turning 45° in place, as metres walked; "
+                        "0.3 since a humanoid turns 45° in about the time it walks 0.3 m"))
+        .param(ParamSpec::choice("goal_heading", "free", {"free", "match"})
+                   .doc("heading_lattice: any heading at the goal, or one within "
+                        "goal_heading_tolerance of the goal's yaw (the nearest always counts)"))
+        .param(ParamSpec::real("goal_heading_tolerance", 0.0)
+                   .unit("deg")
+                   .range(0.0, 180.0)
+                   .doc("heading_lattice with goal_heading match: the accepted headings' "
+                        "largest difference to the goal's yaw"))
+        .param(ParamSpec::real("merge_tolerance", 0.0)
+                   .range(0.0, 100.0)
+                   .doc("subgoals: 0 keeps every change of direction; above 0, runs of segments "
+                        "whose cells lie within this many cells of one straight, passable line "
+                        "become that line"))
         .param(ParamSpec::real("cost_weight", 1.0)
                    .range(0.0, 1000.0)
                    .doc("how much the costmap's cost lengthens a move: 0 shortest path, 1 a "
@@ -71,6 +105,21 @@ class AStarGridStage final : public Stage {
     traversal_.occupied_threshold = static_cast<int>(p.integer("occupied_threshold"));
     traversal_.unknown_passable = p.boolean("unknown_passable");
     traversal_.inscribed_passable = p.boolean("inscribed_passable");
+    lattice_ = p.string("motion_model") == "heading_lattice";
+    const std::int64_t headings = p.integer("headings");
+    if (headings != 4 && headings != 8)
+      throw ParamError("headings", "a heading lattice has 4 or 8 headings, not " +
+                                       std::to_string(headings));
+    lattice_params_.headings = static_cast<int>(headings);
+    turn_cost_m_ = p.real("turn_cost");
+    lattice_params_.goal_heading =
+        p.string("goal_heading") == "match" ? GoalHeading::match : GoalHeading::free;
+    lattice_params_.heading_tolerance = p.real("goal_heading_tolerance") * M_PI / 180.0;
+    merge_tolerance_ = p.real("merge_tolerance");
+    resolution_ = 0.0;  // the next grid sets the lattice's turn cost in cells
+    grid_.reset();
+    planner_ = AStarGrid(lattice_ ? MotionModel::heading_lattice : MotionModel::eight_connected,
+                         lattice_params_);
   }
 
   void process(StageContext& ctx) override {
@@ -84,6 +133,12 @@ class AStarGridStage final : public Stage {
       grid_ = g;
       cells_grid_ = traversal_from(*g, traversal_);
       new_grid = true;
+      if (lattice_ && g->resolution != resolution_) {  // turn_cost is in metres, the search in cells
+        resolution_ = g->resolution;
+        LatticeParams lp = lattice_params_;
+        lp.turn_cost = turn_cost_m_ / g->resolution;
+        planner_ = AStarGrid(MotionModel::heading_lattice, lp);
+      }
     }
     const auto goal = ctx.input<Goal>("goal");
     const auto start = ctx.input<Pose>("start");
@@ -98,6 +153,7 @@ class AStarGridStage final : public Stage {
     if (path_ && !goal_changed && !blocked) {
       ctx.results().count("kept");
       ctx.output("path", path_);
+      ctx.output("subgoals", subgoals_);
       return;
     }
     if (blocked) ctx.results().count("replans_blocked");
@@ -107,12 +163,14 @@ class AStarGridStage final : public Stage {
     const Eigen::Matrix3d r = start->world_from_sensor.rotation();
     const PlanarPose from{t.x(), t.y(), std::atan2(r(1, 0), r(0, 0))};
     const PlanResult plan = planner_.plan(cells_grid_, cell_of(*grid_, from.x, from.y),
-                                          cell_of(*grid_, goal->pose.x, goal->pose.y));
+                                          cell_of(*grid_, goal->pose.x, goal->pose.y), from.yaw,
+                                          goal->pose.yaw);
     ctx.results().count("plans");
     ctx.results().count(std::string("status.") + to_string(plan.status));
     ctx.results().record("expansions", static_cast<double>(plan.expansions));
     if (plan.status != PlanStatus::found) {
       path_.reset();
+      subgoals_.reset();
       cells_.clear();
       ctx.results().set("last_failure", plan.message);
       return;
@@ -136,11 +194,44 @@ class AStarGridStage final : public Stage {
     path->cost = plan.cost * grid_->resolution;
     ctx.results().record("length", path->length);
     ctx.results().record("cost", path->cost);
+    if (lattice_) ctx.results().record("turns", plan.turns);
     path_ = path;
+    subgoals_ = subgoals_of(*path, plan.cells);
+    ctx.results().record("subgoals", static_cast<double>(subgoals_->poses.size()));
     ctx.output("path", path_);
+    ctx.output("subgoals", subgoals_);
   }
 
  private:
+  // The subgoals of a path whose poses are `cells`' (the first the start, the last the goal).
+  std::shared_ptr<const Path> subgoals_of(const Path& path, const std::vector<GridCell>& cells) {
+    auto out = std::make_shared<Path>();
+    out->frame_id = path.frame_id;
+    out->stamp = path.stamp;
+    out->length = path.length;
+    out->cost = path.cost;
+    const auto add = [&](PlanarPose p) {
+      if (!out->poses.empty()) {
+        const PlanarPose& b = out->poses.back();
+        if (b.x == p.x && b.y == p.y && std::remainder(b.yaw - p.yaw, 2 * M_PI) == 0.0) return;
+      }
+      out->poses.push_back(p);
+    };
+    add(path.poses.front());
+    std::vector<StraightSegment> segments = straight_segments(cells);
+    if (merge_tolerance_ > 0.0)
+      segments = merge_collinear(cells_grid_, cells, segments, merge_tolerance_);
+    for (const StraightSegment& s : segments) {
+      const PlanarPose a = path.poses[s.first], b = path.poses[s.last];
+      const double yaw = std::atan2(b.y - a.y, b.x - a.x);
+      add({a.x, a.y, yaw});
+      add({b.x, b.y, yaw});
+    }
+    add(path.poses.back());
+    return out;
+  }
+
+
   TraversalParams traversal_;
   std::shared_ptr<const OccupancyGrid> grid_;
   TraversalGrid cells_grid_;
@@ -148,6 +239,12 @@ class AStarGridStage final : public Stage {
   std::shared_ptr<const Path> path_;
   std::vector<GridCell> cells_;
   AStarGrid planner_;
+  bool lattice_ = false;
+  LatticeParams lattice_params_;
+  double turn_cost_m_ = 0.3;
+  double resolution_ = 0.0;
+  double merge_tolerance_ = 0.0;
+  std::shared_ptr<const Path> subgoals_;
 };
 
 // A map source's common part: the grid made once and sent on every tick (the same value, not a

@@ -59,6 +59,45 @@ TEST(AStarGridStage, PlansAStraightPathInMetres) {
   EXPECT_EQ(counter(s, "status.found"), 1);
 }
 
+TEST(AStarGridStage, SubgoalsAreTheStraightSegmentsEnds) {
+  StageHarness s("astar_grid");
+  s.set_input("grid", open_grid());
+  s.set_input("start", start_at(-0.75, -0.75));  // cell (0, 0), yaw 0
+  s.set_input("goal", goal_at(3.75, -0.75));     // cell (9, 0), yaw 1
+  s.run();
+  const auto sub = s.output<Path>("subgoals");
+  ASSERT_TRUE(sub);
+  // One straight segment: start, its end with yaw 0, then the goal's yaw.
+  ASSERT_EQ(sub->poses.size(), 3u);
+  EXPECT_DOUBLE_EQ(sub->poses[1].x, 3.75);
+  EXPECT_DOUBLE_EQ(sub->poses[1].yaw, 0.0);
+  EXPECT_DOUBLE_EQ(sub->poses[2].yaw, 1.0);
+  EXPECT_NEAR(sub->length, 4.5, 1e-12);
+}
+
+TEST(AStarGridStage, TheHeadingLatticeTurnsInPlaceAndCountsTurnsInTheCost) {
+  StageHarness s("astar_grid",
+                 "{motion_model: heading_lattice, turn_cost: 0.3, goal_heading: match}");
+  s.set_input("grid", open_grid());
+  s.set_input("start", start_at(-0.75, -0.75));  // cell (0, 0), facing +x
+  Goal g = goal_at(-0.75, 3.75);                 // cell (0, 9), straight up
+  g.pose.yaw = M_PI / 2;
+  s.set_input("goal", g);
+  s.run();
+  const auto path = s.output<Path>("path");
+  ASSERT_TRUE(path);
+  EXPECT_NEAR(path->length, 4.5, 1e-12);
+  EXPECT_NEAR(path->cost, 4.5 + 2 * 0.3, 1e-12);  // two 45° turns
+  const auto sub = s.output<Path>("subgoals");
+  ASSERT_TRUE(sub);
+  // Start (yaw 0), turn in place to +y, walk to the goal.
+  ASSERT_EQ(sub->poses.size(), 3u);
+  EXPECT_DOUBLE_EQ(sub->poses[1].x, sub->poses[0].x);
+  EXPECT_NEAR(sub->poses[1].yaw, M_PI / 2, 1e-12);
+  EXPECT_DOUBLE_EQ(sub->poses[2].y, 3.75);
+  EXPECT_ANY_THROW(StageHarness("astar_grid", "{headings: 6}"));
+}
+
 TEST(AStarGridStage, KeepsThePathUntilTheGoalChangesOrANewGridBlocksIt) {
   StageHarness s("astar_grid");
   OccupancyGrid g = open_grid();

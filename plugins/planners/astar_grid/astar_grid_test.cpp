@@ -156,6 +156,163 @@ TEST(AStarGrid, EqualsDijkstraAndTheTextbookAStarOnRandomGrids) {
   EXPECT_GT(none, 50);
 }
 
+// The cost of a lattice state path, recomputed move by move; false when a step is no legal
+// lattice move.
+bool lattice_cost_of(const TraversalGrid& g, const std::vector<LatticeState>& states,
+                     const LatticeParams& p, double& cost) {
+  const int H = p.headings;
+  cost = 0;
+  for (std::size_t i = 1; i < states.size(); ++i) {
+    const LatticeState a = states[i - 1], b = states[i];
+    if (a.x == b.x && a.y == b.y) {
+      const int d = ((b.heading - a.heading) % H + H) % H;
+      if (d != 1 && d != H - 1) return false;
+      cost += p.turn_cost * (8 / H);
+      continue;
+    }
+    if (a.heading != b.heading) return false;
+    const double angle = a.heading * 2 * M_PI / H;
+    if (b.x - a.x != std::lround(std::cos(angle)) || b.y - a.y != std::lround(std::sin(angle)))
+      return false;
+    if (!path_passable(g, {{a.x, a.y}, {b.x, b.y}})) return false;
+    cost += (a.x != b.x && a.y != b.y ? std::sqrt(2.0) : 1.0) *
+            cost_factor(g.cost_weight, g.cost[b.y * g.width + b.x]);
+  }
+  return true;
+}
+
+TEST(AStarGridLattice, TurnsInPlaceThenWalksStraight) {
+  const TraversalGrid g = grid_of({".....",
+                                   ".....",
+                                   "....."});
+  LatticeParams p;
+  p.turn_cost = 2.0;
+  AStarGrid planner(MotionModel::heading_lattice, p);
+  // Facing +x at (0, 0), the goal (0, 2) is straight up: two turns of 45°, then 2 cells.
+  const PlanResult r = planner.plan(g, {0, 0}, {0, 2}, 0.0);
+  ASSERT_EQ(r.status, PlanStatus::found) << r.message;
+  EXPECT_NEAR(r.cost, 2 * 2.0 + 2, 1e-12);
+  EXPECT_EQ(r.turns, 2);
+  EXPECT_NEAR(r.length, 2.0, 1e-12);
+  ASSERT_EQ(r.states.size(), 5u);
+  EXPECT_EQ(r.states[2], (LatticeState{0, 0, 2}));
+  EXPECT_EQ(r.states.back(), (LatticeState{0, 2, 2}));
+  EXPECT_EQ(r.cells.size(), 3u);
+  // Facing +y already: no turn.
+  EXPECT_NEAR(planner.plan(g, {0, 0}, {0, 2}, M_PI / 2).cost, 2.0, 1e-12);
+  // The goal heading matched: facing -x at the end costs two more turns.
+  p.goal_heading = GoalHeading::match;
+  AStarGrid match(MotionModel::heading_lattice, p);
+  const PlanResult m = match.plan(g, {0, 0}, {0, 2}, M_PI / 2, M_PI);
+  ASSERT_EQ(m.status, PlanStatus::found);
+  EXPECT_NEAR(m.cost, 2.0 + 2 * 2.0, 1e-12);
+  EXPECT_EQ(m.states.back().heading, 4);
+  // A tolerance of 90° accepts heading +y itself.
+  p.heading_tolerance = M_PI / 2;
+  EXPECT_NEAR(AStarGrid(MotionModel::heading_lattice, p).plan(g, {0, 0}, {0, 2}, M_PI / 2, M_PI)
+                  .cost, 2.0, 1e-12);
+  EXPECT_THROW(AStarGrid(MotionModel::heading_lattice, {5, 1.0, GoalHeading::free, 0.0}), Error);
+}
+
+TEST(AStarGridLattice, RefusesToCutCornersAndPrefersFewTurns) {
+  const TraversalGrid one = grid_of({"..",
+                                     "#."});
+  AStarGrid planner(MotionModel::heading_lattice, {8, 1.0, GoalHeading::free, 0.0});
+  const PlanResult r = planner.plan(one, {0, 0}, {1, 1}, M_PI / 4);
+  ASSERT_EQ(r.status, PlanStatus::found);
+  // Facing the diagonal but (0, 1) blocked: turn to +x (1), 1 cell, turn twice to +y, 1 cell.
+  EXPECT_NEAR(r.cost, 1.0 + 1.0 + 2.0 + 1.0, 1e-12);
+  // An L with a long leg: a staircase of diagonals would turn at every step; the lattice path
+  // turns once (45° · 2 at the corner) when turns are dear.
+  const TraversalGrid open = grid_of(std::vector<std::string>(12, std::string(12, '.')));
+  AStarGrid dear(MotionModel::heading_lattice, {8, 10.0, GoalHeading::free, 0.0});
+  const PlanResult l = dear.plan(open, {0, 0}, {9, 4}, 0.0);
+  ASSERT_EQ(l.status, PlanStatus::found);
+  EXPECT_EQ(l.turns, 1);
+  EXPECT_EQ(straight_segments(l.cells).size(), 2u);
+}
+
+TEST(AStarGridLattice, EqualsDijkstraOverTheStateGraphOnRandomGrids) {
+  int found = 0, none = 0;
+  for (int seed = 0; seed < 150; ++seed) {
+    std::mt19937 rng(1000 + seed);
+    TraversalGrid g;
+    g.width = 4 + static_cast<int>(rng() % 24);
+    g.height = 4 + static_cast<int>(rng() % 24);
+    const double density = 0.05 + 0.35 * (rng() % 100) / 100.0;
+    const double weights[] = {0.0, 1.0, 3.5};
+    g.cost_weight = weights[seed % 3];
+    for (int i = 0; i < g.width * g.height; ++i) {
+      const bool blocked = (rng() % 1000) < density * 1000;
+      g.cost.push_back(blocked ? TraversalGrid::kBlocked
+                               : static_cast<std::uint8_t>(seed % 2 ? rng() % 253 : 0));
+    }
+    LatticeParams p;
+    p.headings = seed % 5 == 4 ? 4 : 8;
+    const double turn_costs[] = {0.0, 0.4, 1.0, 6.0};
+    p.turn_cost = turn_costs[seed % 4];
+    p.goal_heading = seed % 3 == 0 ? GoalHeading::free : GoalHeading::match;
+    p.heading_tolerance = seed % 6 == 2 ? 0.8 : 0.0;
+    AStarGrid planner(MotionModel::heading_lattice, p);
+    for (int q = 0; q < 4; ++q) {
+      const GridCell s{static_cast<int>(rng() % g.width), static_cast<int>(rng() % g.height)};
+      const GridCell t{static_cast<int>(rng() % g.width), static_cast<int>(rng() % g.height)};
+      const double sy = (rng() % 720) * M_PI / 360 - M_PI, gy = (rng() % 720) * M_PI / 360;
+      const PlanResult r = planner.plan(g, s, t, sy, gy);
+      const double d = lattice_dijkstra(g, s, t, sy, gy, p);
+      if (d < 0) {
+        EXPECT_NE(r.status, PlanStatus::found) << "seed " << seed;
+        ++none;
+        continue;
+      }
+      ++found;
+      ASSERT_EQ(r.status, PlanStatus::found) << "seed " << seed << ": " << r.message;
+      EXPECT_NEAR(r.cost, d, 1e-9 * (1 + d)) << "seed " << seed << " q " << q;
+      double c = 0;
+      EXPECT_TRUE(lattice_cost_of(g, r.states, p, c)) << "seed " << seed;
+      EXPECT_NEAR(c, r.cost, 1e-9 * (1 + d));
+      EXPECT_EQ(r.states.front().heading, heading_index(sy, p.headings));
+      EXPECT_TRUE(path_passable(g, r.cells));
+      EXPECT_EQ(r.cells.back(), t);
+    }
+  }
+  EXPECT_GT(found, 300);
+  EXPECT_GT(none, 30);
+}
+
+TEST(AStarGrid, StraightSegmentsAndTheirMerging) {
+  const std::vector<GridCell> cells = {{0, 0}, {1, 0}, {2, 0}, {3, 1}, {4, 1}, {5, 1}, {5, 2}};
+  const auto segs = straight_segments(cells);
+  ASSERT_EQ(segs.size(), 4u);
+  EXPECT_EQ(segs[0].first, 0u);
+  EXPECT_EQ(segs[0].last, 2u);
+  EXPECT_EQ(segs[1].dx, 1);
+  EXPECT_EQ(segs[1].dy, 1);
+  EXPECT_EQ(segs[3].first, 5u);
+  EXPECT_TRUE(straight_segments({{3, 3}}).empty());
+  const TraversalGrid g = grid_of(std::vector<std::string>(4, std::string(7, '.')));
+  // Within 0.5 cell of the line (0, 0)-(5, 1): the first three pieces become one.
+  const auto merged = merge_collinear(g, cells, segs, 0.5);
+  ASSERT_EQ(merged.size(), 2u);
+  EXPECT_EQ(merged[0].first, 0u);
+  EXPECT_EQ(merged[0].last, 5u);
+  EXPECT_EQ(merged[0].dx, 0);
+  EXPECT_EQ(merge_collinear(g, cells, segs, 0.1).size(), 4u);
+  // Around a block: within 1.5 cells of the line (0, 1)-(4, 1), but the line crosses the block.
+  const TraversalGrid around = grid_of({".....",
+                                        ".##..",
+                                        "....."});
+  const std::vector<GridCell> detour = {{0, 1}, {1, 2}, {2, 2}, {3, 1}, {4, 1}};
+  const auto pieces = straight_segments(detour);
+  ASSERT_EQ(pieces.size(), 4u);
+  const auto kept = merge_collinear(around, detour, pieces, 1.5);  // (0, 1)-(1, 2) stays
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_EQ(kept[0].last, 1u);
+  TraversalGrid cleared = around;
+  cleared.cost[1 * 5 + 1] = cleared.cost[1 * 5 + 2] = 0;
+  EXPECT_EQ(merge_collinear(cleared, detour, pieces, 1.5).size(), 1u);
+}
+
 TEST(AStarGrid, PathPassableSeesABlockedCellOrACutCorner) {
   TraversalGrid g = grid_of({"...", "...", "..."});
   const std::vector<GridCell> diag{{0, 0}, {1, 1}, {2, 2}};

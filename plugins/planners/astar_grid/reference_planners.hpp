@@ -81,4 +81,51 @@ inline double dijkstra(const TraversalGrid& g, GridCell start, GridCell goal) {
   return reference_search(g, start, goal, false);
 }
 
+// Dijkstra over the heading lattice's state graph (states (x, y, k), straight moves and turns as
+// AStarGrid's, nothing shared with it): the cheapest cost from (start, heading_index(start_yaw))
+// to the goal cell at an accepted heading, or -1.
+inline double lattice_dijkstra(const TraversalGrid& g, GridCell start, GridCell goal,
+                               double start_yaw, double goal_yaw, const LatticeParams& p) {
+  if (!g.passable(start.x, start.y) || !g.passable(goal.x, goal.y)) return -1.0;
+  const int H = p.headings;
+  const double spacing = 2.0 * 3.14159265358979323846 / H;
+  const auto accepted = [&](int k) {
+    if (p.goal_heading == GoalHeading::free || k == heading_index(goal_yaw, H)) return true;
+    return std::abs(std::remainder(k * spacing - goal_yaw, 2.0 * 3.14159265358979323846)) <=
+           p.heading_tolerance + 1e-12;
+  };
+  using Entry = std::pair<double, long>;  // cost, state
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  std::unordered_map<long, double> best;
+  const auto state = [&](int x, int y, int k) { return (static_cast<long>(y) * g.width + x) * H + k; };
+  const long s = state(start.x, start.y, heading_index(start_yaw, H));
+  best[s] = 0.0;
+  open.push({0.0, s});
+  while (!open.empty()) {
+    const auto [c, st] = open.top();
+    open.pop();
+    if (c > best[st]) continue;
+    const int k = static_cast<int>(st % H);
+    const int x = static_cast<int>((st / H) % g.width), y = static_cast<int>((st / H) / g.width);
+    if (x == goal.x && y == goal.y && accepted(k)) return c;
+    const double angle = k * spacing;
+    const int dx = static_cast<int>(std::lround(std::cos(angle)));
+    const int dy = static_cast<int>(std::lround(std::sin(angle)));
+    std::vector<std::pair<long, double>> next;
+    for (const auto& [n, step] : reference_moves(g, x, y))
+      if (n.x == x + dx && n.y == y + dy) next.push_back({state(n.x, n.y, k), step});
+    const double turn = p.turn_cost * (8 / H);
+    next.push_back({state(x, y, (k + 1) % H), turn});
+    next.push_back({state(x, y, (k + H - 1) % H), turn});
+    for (const auto& [m, step] : next) {
+      const auto it = best.find(m);
+      if (it == best.end() || c + step < it->second) {
+        best[m] = c + step;
+        open.push({c + step, m});
+      }
+    }
+  }
+  return -1.0;
+}
+
 }  // namespace plexus::planners
