@@ -15,3 +15,8 @@ plexus_add_test(NAME g1_mapping_test SOURCES g1_mapping_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/e2e/process.cpp)
 target_include_directories(g1_mapping_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/e2e)
 target_compile_definitions(g1_mapping_test PRIVATE PLEXUS_EXE="$<TARGET_FILE:plexus_cli>")
+plexus_add_test(NAME hubo_pipeline_test SOURCES hubo_pipeline_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/e2e/process.cpp)
+target_include_directories(hubo_pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/e2e
+  ${PROJECT_SOURCE_DIR}/plugins/approximators/doorway)
+target_compile_definitions(hubo_pipeline_test PRIVATE PLEXUS_EXE="$<TARGET_FILE:plexus_cli>")
