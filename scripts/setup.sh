@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build ccache pkg-config
-  libpcl-dev libeigen3-dev libopencv-dev libyaml-cpp-dev nlohmann-json3-dev
+  libpcl-dev libeigen3-dev libopencv-dev libopencv-contrib-dev libyaml-cpp-dev nlohmann-json3-dev
   libboost-dev libboost-filesystem-dev
   libopenni2-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -20,3 +20,9 @@ plexus_add_test(NAME hubo_pipeline_test SOURCES hubo_pipeline_test.cpp
 target_include_directories(hubo_pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/e2e
   ${PROJECT_SOURCE_DIR}/plugins/approximators/doorway)
 target_compile_definitions(hubo_pipeline_test PRIVATE PLEXUS_EXE="$<TARGET_FILE:plexus_cli>")
+if(TARGET plexus_rgbd_odometry)
+  plexus_add_test(NAME hubo_vo_test SOURCES hubo_vo_test.cpp
+    ${PROJECT_SOURCE_DIR}/tests/e2e/process.cpp)
+  target_include_directories(hubo_vo_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/e2e)
+  target_compile_definitions(hubo_vo_test PRIVATE PLEXUS_EXE="$<TARGET_FILE:plexus_cli>")
+endif()
