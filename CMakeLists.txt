@@ -14,9 +14,10 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-# Never target the build machine (no -march flags): Debian's PCL is built for generic x86-64,
-# and mixing Eigen alignments crashes
-# inside PCL (VoxelGrid, SACSegmentation).
+# Never target the build machine: Debian's PCL is built for generic x86-64, and code built for
+# another instruction set mixes Eigen alignments and crashes inside PCL (VoxelGrid,
+# SACSegmentation). The few loops with a wider instruction set choose it at run time, per
+# function (plexus/cpu.hpp).
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 find_program(CCACHE_PROGRAM ccache)

@@ -240,12 +240,13 @@ namespace {
 
 // Pass 2 of SkeletonRoi::select(): the points to scan (`scan`, in input order, each with its
 // cell) in runs of one cell, `Lanes` points at a time against the cell's candidates, each
-// broadcast to every lane. A lane computes exactly squared_distance() and keeps the first
-// smallest (candidates ascend in k, and a strict < keeps the earlier): the reference's choice.
-// A group of fewer points than lanes repeats its last point in the spare lanes and ignores
-// them.
+// broadcast to every lane; for each, the smallest squared distance and its k. A lane computes
+// exactly squared_distance() and keeps the first smallest (candidates ascend in k, and a
+// strict < keeps the earlier): the reference's choice. A group of fewer points than lanes
+// repeats its last point in the spare lanes and ignores them. Plain floats only: the AVX2
+// instance touches no PCL or Eigen type.
 struct ScanInput {
-  const pcl::PointCloud<pcl::PointXYZ>& cloud;
+  const float* xyz;                 // the cloud's points, 4 floats each (x, y, z, padding)
   const std::uint32_t* scan_point;  // the points to scan, input indices in input order
   const std::uint32_t* scan_cell;   // and their cells
   std::size_t scans;
@@ -255,12 +256,12 @@ struct ScanInput {
   const float* cy;
   const float* cz;
   const std::uint32_t* ck;
-  float t2;                         // SkeletonRoi::squared_threshold()
+  float* best;                      // out, per scanned point: its smallest squared distance
+  std::uint32_t* nearest;           // and that x_k's k
 };
 
 template <class FloatV, class IntV, int Lanes>
-__attribute__((always_inline)) inline void scan_runs(const ScanInput& in, RoiPoints& out) {
-  const auto& cloud = in.cloud;
+__attribute__((always_inline)) inline void scan_runs(const ScanInput& in) {
   const std::uint32_t* scan_point = in.scan_point;
   const std::uint32_t* scan_cell = in.scan_cell;
   const std::size_t scans = in.scans;
@@ -272,10 +273,10 @@ __attribute__((always_inline)) inline void scan_runs(const ScanInput& in, RoiPoi
     float lx[Lanes], ly[Lanes], lz[Lanes];
     std::size_t group = 0;
     while (group < Lanes && s + group < scans && scan_cell[s + group] == cell) {
-      const pcl::PointXYZ& p = cloud[scan_point[s + group]];
-      lx[group] = p.x;
-      ly[group] = p.y;
-      lz[group] = p.z;
+      const float* p = in.xyz + 4 * std::size_t{scan_point[s + group]};
+      lx[group] = p[0];
+      ly[group] = p[1];
+      lz[group] = p[2];
       ++group;
     }
     for (std::size_t l = group; l < Lanes; ++l) {
@@ -300,23 +301,23 @@ __attribute__((always_inline)) inline void scan_runs(const ScanInput& in, RoiPoi
       best = nearer ? d : best;
       index = nearer ? IntV{} * 0 + static_cast<std::int32_t>(ck[c]) : index;
     }
-    for (std::size_t l = 0; l < group; ++l)
-      if (best[l] <= in.t2)
-        keep(cloud[scan_point[s + l]], scan_point[s + l], std::sqrt(best[l]),
-             static_cast<std::uint32_t>(index[l]), out);
+    for (std::size_t l = 0; l < group; ++l) {
+      in.best[s + l] = best[l];
+      in.nearest[s + l] = static_cast<std::uint32_t>(index[l]);
+    }
     s += group;
   }
 }
 
-void scan_runs_sse(const ScanInput& in, RoiPoints& out) { scan_runs<Float4, Int4, 4>(in, out); }
+void scan_runs_sse(const ScanInput& in) { scan_runs<Float4, Int4, 4>(in); }
 
 #if defined(__x86_64__) || defined(__i386__)
 using Float8 = float __attribute__((vector_size(32)));
 using Int8 = std::int32_t __attribute__((vector_size(32)));
 // AVX2 without FMA (a fused multiply-add would round differently from the reference), chosen
 // at run time by plexus::use_avx2().
-__attribute__((target("avx2"))) void scan_runs_avx2(const ScanInput& in, RoiPoints& out) {
-  scan_runs<Float8, Int8, 8>(in, out);
+__attribute__((target("avx2"))) void scan_runs_avx2(const ScanInput& in) {
+  scan_runs<Float8, Int8, 8>(in);
 }
 #endif
 
@@ -392,15 +393,24 @@ void SkeletonRoi::select(const pcl::PointCloud<pcl::PointXYZ>& cloud,
   }
 #endif
   // Pass 2: the candidates of each run of points in one cell.
-  const ScanInput in{cloud,      scan_point_.data(), scan_cell_.data(), scans,
-                     cell_begin_.data(), count,      cx_.data(),        cy_.data(),
-                     cz_.data(), ck_.data(),         squared_threshold_};
+  static_assert(sizeof(pcl::PointXYZ) == 4 * sizeof(float), "PointXYZ is x, y, z, padding");
+  scan_best_.resize(scans);
+  scan_nearest_.resize(scans);
+  const ScanInput in{cloud.points.empty() ? nullptr : cloud.points.data()->data,
+                     scan_point_.data(), scan_cell_.data(), scans, cell_begin_.data(), count,
+                     cx_.data(), cy_.data(), cz_.data(), ck_.data(), scan_best_.data(),
+                     scan_nearest_.data()};
 #if defined(__x86_64__) || defined(__i386__)
   if (plexus::use_avx2())
-    scan_runs_avx2(in, out);
+    scan_runs_avx2(in);
   else
 #endif
-    scan_runs_sse(in, out);
+    scan_runs_sse(in);
+  // Eq. 7: the scanned points within r_ROI, in input order.
+  for (std::size_t s = 0; s < scans; ++s)
+    if (scan_best_[s] <= squared_threshold_)
+      keep(cloud[scan_point_[s]], scan_point_[s], std::sqrt(scan_best_[s]), scan_nearest_[s],
+           out);
   out.finite = finite_points;
   finish(out);
 }

@@ -85,8 +85,10 @@ class SkeletonRoi {
   std::vector<std::uint32_t> cell_count_;
   std::vector<float> cx_, cy_, cz_;
   std::vector<std::uint32_t> ck_;  // each candidate's k
-  // select()'s points to scan: their input index and cell.
-  std::vector<std::uint32_t> scan_point_, scan_cell_;
+  // select()'s points to scan: their input index and cell, then their nearest x_k's squared
+  // distance and k.
+  std::vector<std::uint32_t> scan_point_, scan_cell_, scan_nearest_;
+  std::vector<float> scan_best_;
   // Before pruning: the (cell, x_k) pairs within reach, with the squared nearest and farthest
   // distance from x_k to the cell's box; as found, then by cell (list_begin_: CSR offsets).
   struct Visit {

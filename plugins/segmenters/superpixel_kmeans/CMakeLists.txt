@@ -1,6 +1,7 @@
 # The superpixel_kmeans segmenter: continuous k-means over-segmentation (seed 001, 3.2).
 plexus_add_plugin(NAME superpixel_kmeans SOURCES superpixel_kmeans.cpp superpixel_kmeans_stage.cpp)
-# The reference and the fast loop must round their squared distances alike, whatever -march.
+# The reference and the fast loop must round their squared distances alike: no fused
+# multiply-adds.
 target_compile_options(plexus_superpixel_kmeans_objects PRIVATE -ffp-contract=off)
 if(PLEXUS_BUILD_TESTS)
   plexus_add_test(NAME superpixel_kmeans_test SOURCES superpixel_kmeans_test.cpp
