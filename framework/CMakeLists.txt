@@ -9,6 +9,7 @@ add_library(plexus SHARED
   src/frame_files.cpp
   src/params.cpp
   src/results.cpp
+  src/rgbd.cpp
   src/ros_map.cpp
   src/sample_table.cpp
   src/series.cpp

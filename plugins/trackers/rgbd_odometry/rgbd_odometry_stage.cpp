@@ -17,6 +17,7 @@
 
 #include "plexus/plexus.hpp"
 #include "plexus/plugin_export.hpp"
+#include "plexus/rgbd.hpp"
 #include "plexus/types/images.hpp"
 #include "plexus/types/pose.hpp"
 
@@ -56,29 +57,9 @@ RgbdParams read_params(const plexus::Params& p) {
   return r;
 }
 
-bool same_intrinsics(const plexus::PinholeIntrinsics& a, const plexus::PinholeIntrinsics& b) {
-  const auto close = [](double x, double y) { return std::abs(x - y) <= 1e-6 * (1 + std::abs(x)); };
-  return close(a.fx, b.fx) && close(a.fy, b.fy) && close(a.cx, b.cx) && close(a.cy, b.cy);
-}
-
-std::string describe(const cv::Mat& m, const plexus::PinholeIntrinsics& k) {
-  std::ostringstream s;
-  s << m.cols << "x" << m.rows << ", fx " << k.fx << " fy " << k.fy << " cx " << k.cx << " cy "
-    << k.cy;
-  return s.str();
-}
-
 // CV_32FC1 metres; no return (0, NaN, outside the range) is 0, which RgbdOdometry ignores.
 cv::Mat metres_of(const plexus::DepthImage& d, double min_depth, double max_depth) {
-  cv::Mat m;
-  if (d.depth.type() == CV_16UC1) {
-    if (!(d.depth_scale > 0)) throw plexus::Error("the depth_scale is not positive");
-    d.depth.convertTo(m, CV_32FC1, 1.0 / d.depth_scale);
-  } else if (d.depth.type() == CV_32FC1) {
-    m = d.depth.clone();
-  } else {
-    throw plexus::Error("the depth is neither CV_16UC1 nor CV_32FC1");
-  }
+  cv::Mat m = plexus::depth_in_metres(d);
   m.forEach<float>([&](float& z, const int*) {
     if (!(z >= min_depth && z <= max_depth)) z = 0.0f;
   });
@@ -149,18 +130,8 @@ class RgbdOdometryStage final : public plexus::Stage {
     const auto color = ctx.input<plexus::ColorImage>("color");
     const auto depth = ctx.input<plexus::DepthImage>("depth");
     const std::string who = "rgbd_odometry '" + ctx.stage_id() + "'";
-    if (color->image.empty() || color->image.type() != CV_8UC3)
-      throw plexus::Error(who + ": the colour image is empty or not CV_8UC3 (BGR)");
-    if (depth->depth.empty()) throw plexus::Error(who + ": the depth image is empty");
-    if (color->image.size() != depth->depth.size() ||
-        !same_intrinsics(color->intrinsics, depth->intrinsics))
-      throw plexus::Error(who + ": the depth (" + describe(depth->depth, depth->intrinsics) +
-                          ") is not registered to the colour image (" +
-                          describe(color->image, color->intrinsics) +
-                          "): give a depth registered to the colour camera, same size and "
-                          "intrinsics");
+    plexus::require_registered(*color, *depth, who);
     const plexus::PinholeIntrinsics& k = color->intrinsics;
-    if (!(k.fx > 0 && k.fy > 0)) throw plexus::Error(who + ": the focal lengths are not positive");
     Frame now;
     cv::cvtColor(color->image, now.gray, cv::COLOR_BGR2GRAY);
     try {
@@ -170,7 +141,7 @@ class RgbdOdometryStage final : public plexus::Stage {
     }
 
     plexus::Results& r = ctx.results();
-    if (!odometry_ || !same_intrinsics(k, intrinsics_)) make_odometry(k);
+    if (!odometry_ || !plexus::same_intrinsics(k, intrinsics_)) make_odometry(k);
     bool failed = false, new_reference = !reference_;
     if (reference_) {
       cv::Mat rt, init;

@@ -143,20 +143,6 @@ Eigen::Matrix<double, 6, 6> adjoint(const Eigen::Isometry3d& T) {
   return A;
 }
 
-cv::Mat depth_in_metres(const DepthImage& depth) {
-  cv::Mat m;
-  if (depth.depth.type() == CV_16UC1) {
-    if (!(depth.depth_scale > 0)) throw Error("the depth image's depth_scale is not positive");
-    depth.depth.convertTo(m, CV_32F, 1.0 / depth.depth_scale);
-  } else if (depth.depth.type() == CV_32FC1) {
-    m = depth.depth.clone();
-    cv::patchNaNs(m, 0.0);
-  } else {
-    throw Error("the depth image is neither CV_16UC1 nor CV_32FC1");
-  }
-  return m;
-}
-
 VisualOdometry::VisualOdometry(const VisualOdometryParams& params)
     : params_(params), pose_(params.initial), key_pose_(params.initial) {}
 

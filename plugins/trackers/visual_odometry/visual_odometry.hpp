@@ -108,9 +108,6 @@ class VisualOdometry {
   std::uint64_t frame_ = 0;
 };
 
-// The depth as CV_32FC1 metres (0 = no return) from a DepthImage's CV_16UC1 or CV_32FC1.
-cv::Mat depth_in_metres(const DepthImage& depth);
-
 // The SE(3) adjoint for (translation, rotation) perturbations: Ad(T) = [R, [t]×R; 0, R].
 Eigen::Matrix<double, 6, 6> adjoint(const Eigen::Isometry3d& T);
 

@@ -13,6 +13,7 @@
 #include "no_movement.hpp"
 #include "plexus/plexus.hpp"
 #include "plexus/plugin_export.hpp"
+#include "plexus/rgbd.hpp"
 #include "plexus/types/images.hpp"
 #include "plexus/types/pose.hpp"
 #include "visual_odometry.hpp"
@@ -52,18 +53,6 @@ VisualOdometryParams read_vo_params(const plexus::Params& p) {
     throw plexus::ParamError("initial_pose", "the quaternion (qx, qy, qz, qw) is zero");
   v.initial = Eigen::Translation3d(q[0], q[1], q[2]) * rotation.normalized();
   return v;
-}
-
-bool same_intrinsics(const plexus::PinholeIntrinsics& a, const plexus::PinholeIntrinsics& b) {
-  const auto close = [](double x, double y) { return std::abs(x - y) <= 1e-6 * (1 + std::abs(x)); };
-  return close(a.fx, b.fx) && close(a.fy, b.fy) && close(a.cx, b.cx) && close(a.cy, b.cy);
-}
-
-std::string describe(const cv::Mat& m, const plexus::PinholeIntrinsics& k) {
-  std::ostringstream s;
-  s << m.cols << "x" << m.rows << ", fx " << k.fx << " fy " << k.fy << " cx " << k.cx << " cy "
-    << k.cy;
-  return s.str();
 }
 
 class VisualOdometryStage final : public plexus::Stage {
@@ -140,23 +129,13 @@ class VisualOdometryStage final : public plexus::Stage {
     const auto color = ctx.input<plexus::ColorImage>("color");
     const auto depth = ctx.input<plexus::DepthImage>("depth");
     const std::string who = "visual_odometry '" + ctx.stage_id() + "'";
-    if (color->image.empty() || color->image.type() != CV_8UC3)
-      throw plexus::Error(who + ": the colour image is empty or not CV_8UC3 (BGR)");
-    if (depth->depth.empty()) throw plexus::Error(who + ": the depth image is empty");
-    if (color->image.size() != depth->depth.size() ||
-        !same_intrinsics(color->intrinsics, depth->intrinsics))
-      throw plexus::Error(who + ": the depth (" + describe(depth->depth, depth->intrinsics) +
-                          ") is not registered to the colour image (" +
-                          describe(color->image, color->intrinsics) +
-                          "): give a depth registered to the colour camera, same size and "
-                          "intrinsics");
+    plexus::require_registered(*color, *depth, who);
     const plexus::PinholeIntrinsics& k = color->intrinsics;
-    if (!(k.fx > 0 && k.fy > 0)) throw plexus::Error(who + ": the focal lengths are not positive");
     cv::Mat gray;
     cv::cvtColor(color->image, gray, cv::COLOR_BGR2GRAY);
     cv::Mat metres;
     try {
-      metres = depth_in_metres(*depth);
+      metres = plexus::depth_in_metres(*depth);
     } catch (const plexus::Error& e) {
       throw plexus::Error(who + ": " + e.what());
     }
