@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "plexus/camera_mount.hpp"
+
 namespace plexus::sources {
 namespace {
 
@@ -42,15 +44,6 @@ double box_distance(const RoomBox& box, double x, double y) {
   const double dy = std::abs(y - box.centre.y()) - box.half.y();
   if (dx <= 0.0 && dy <= 0.0) return std::max(dx, dy);
   return std::hypot(std::max(dx, 0.0), std::max(dy, 0.0));
-}
-
-// Optical frame (x right, y down, z forward) in a z-up base frame looking along x.
-Eigen::Matrix3d base_from_optical() {
-  Eigen::Matrix3d r;
-  r.col(0) = Eigen::Vector3d(0.0, -1.0, 0.0);
-  r.col(1) = Eigen::Vector3d(0.0, 0.0, -1.0);
-  r.col(2) = Eigen::Vector3d(1.0, 0.0, 0.0);
-  return r;
 }
 
 struct Sway {
@@ -159,7 +152,7 @@ Eigen::Isometry3d G1Room::world_from_camera() const {
   base_from_camera.translation() = Eigen::Vector3d(0.0, 0.0, config_.camera_height);
   base_from_camera.linear() =
       Eigen::AngleAxisd(config_.camera_pitch, Eigen::Vector3d::UnitY()).toRotationMatrix() *
-      base_from_optical();
+      plexus::camera_mount({0, 0, 0}, {0, 0, 0}).linear();
   return world_from_base() * base_from_camera;
 }
 

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include "plexus/camera_mount.hpp"
+
 namespace plexus::sources {
 namespace {
 
@@ -31,15 +33,6 @@ double rect_distance(double x, double y, double hx, double hy) {
   const double dx = std::abs(x) - hx, dy = std::abs(y) - hy;
   if (dx <= 0.0 && dy <= 0.0) return std::max(dx, dy);
   return std::hypot(std::max(dx, 0.0), std::max(dy, 0.0));
-}
-
-// Optical frame (x right, y down, z forward) in a body frame looking along x, z up.
-Eigen::Matrix3d body_from_optical() {
-  Eigen::Matrix3d r;
-  r.col(0) = Eigen::Vector3d(0.0, -1.0, 0.0);
-  r.col(1) = Eigen::Vector3d(0.0, 0.0, -1.0);
-  r.col(2) = Eigen::Vector3d(1.0, 0.0, 0.0);
-  return r;
 }
 
 Eigen::Isometry3d planar(double x, double y, double z, double yaw) {
@@ -230,7 +223,7 @@ Eigen::Isometry3d HuboIngress::head_from_camera(int index) const {
 
 Eigen::Isometry3d HuboIngress::world_from_optical(int index) const {
   Eigen::Isometry3d optical = Eigen::Isometry3d::Identity();
-  optical.linear() = body_from_optical();
+  optical.linear() = plexus::camera_mount({0, 0, 0}, {0, 0, 0}).linear();
   return world_from_head() * head_from_camera(index) * optical;
 }
 
