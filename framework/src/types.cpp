@@ -3,6 +3,7 @@
 
 #include "plexus/error.hpp"
 #include "plexus/types/cloud.hpp"
+#include "plexus/types/modal_command.hpp"
 #include "plexus/types/obstacles.hpp"
 #include "plexus/types/pose.hpp"
 
@@ -23,6 +24,32 @@ void require_valid(const Pose& pose, const std::string& who, double tolerance) {
   if (err > tolerance || r.determinant() < 0)
     throw Error(who + ": the pose's rotation is not orthonormal (error " + std::to_string(err) +
                 ")");
+}
+
+namespace {
+constexpr ModalKind kModalKinds[] = {ModalKind::stop,          ModalKind::turn_left,
+                                     ModalKind::turn_right,    ModalKind::step_forward,
+                                     ModalKind::step_backward, ModalKind::sidestep_left,
+                                     ModalKind::sidestep_right};
+}  // namespace
+
+const char* modal_kind_name(ModalKind kind) {
+  switch (kind) {
+    case ModalKind::stop: return "stop";
+    case ModalKind::turn_left: return "turn_left";
+    case ModalKind::turn_right: return "turn_right";
+    case ModalKind::step_forward: return "step_forward";
+    case ModalKind::step_backward: return "step_backward";
+    case ModalKind::sidestep_left: return "sidestep_left";
+    case ModalKind::sidestep_right: return "sidestep_right";
+  }
+  return "stop";
+}
+
+std::optional<ModalKind> modal_kind_from_name(const std::string& name) {
+  for (ModalKind k : kModalKinds)
+    if (name == modal_kind_name(k)) return k;
+  return std::nullopt;
 }
 
 const char* to_string(ObstacleState state) {

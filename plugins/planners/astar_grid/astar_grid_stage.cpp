@@ -46,7 +46,8 @@ class AStarGridStage final : public Stage {
              "the next subgoal's yaw when the position stays, else walk straight to it.")
         .input<OccupancyGrid>("grid", "the map; a value equal (the same pointer) to the last "
                                       "tick's is not converted again")
-        .input<Goal>("goal", "where to go, in the grid's frame")
+        .optional_input<Goal>("goal", "where to go, in the grid's frame; none (no goal chosen "
+                                      "yet): no plan, nothing emitted, counted `no_goal`")
         .input<Pose>("start", "the robot: world_from_sensor's translation (x, y) and yaw, in "
                               "the grid's frame")
         .output<Path>("path",
@@ -141,6 +142,10 @@ class AStarGridStage final : public Stage {
       }
     }
     const auto goal = ctx.input<Goal>("goal");
+    if (!goal) {
+      ctx.results().count("no_goal");
+      return;
+    }
     const auto start = ctx.input<Pose>("start");
     for (const std::string* frame : {&goal->frame_id, &start->frame_id})
       if (*frame != grid_->frame_id)
@@ -159,9 +164,7 @@ class AStarGridStage final : public Stage {
     if (blocked) ctx.results().count("replans_blocked");
     goal_ = goal;
 
-    const Eigen::Vector3d t = start->world_from_sensor.translation();
-    const Eigen::Matrix3d r = start->world_from_sensor.rotation();
-    const PlanarPose from{t.x(), t.y(), std::atan2(r(1, 0), r(0, 0))};
+    const PlanarPose from = planar_pose_of(start->world_from_sensor);
     const PlanResult plan = planner_.plan(cells_grid_, cell_of(*grid_, from.x, from.y),
                                           cell_of(*grid_, goal->pose.x, goal->pose.y), from.yaw,
                                           goal->pose.yaw);

@@ -59,6 +59,21 @@ TEST(AStarGridStage, PlansAStraightPathInMetres) {
   EXPECT_EQ(counter(s, "status.found"), 1);
 }
 
+TEST(AStarGridStage, WithoutAGoalItPlansNothingThenPlansWhenOneArrives) {
+  StageHarness s("astar_grid");
+  s.set_input("grid", open_grid());
+  s.set_input("start", start_at(-0.75, -0.75));
+  s.run();
+  EXPECT_FALSE(s.has_output("path"));
+  EXPECT_FALSE(s.has_output("subgoals"));
+  EXPECT_EQ(counter(s, "no_goal"), 1);
+  EXPECT_EQ(counter(s, "plans"), 0);
+  s.set_input("goal", goal_at(3.75, -0.75));
+  s.run();
+  ASSERT_TRUE(s.output<Path>("path"));
+  EXPECT_EQ(counter(s, "plans"), 1);
+}
+
 TEST(AStarGridStage, SubgoalsAreTheStraightSegmentsEnds) {
   StageHarness s("astar_grid");
   s.set_input("grid", open_grid());

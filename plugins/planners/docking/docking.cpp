@@ -9,19 +9,6 @@
 
 namespace plexus::planners {
 
-const char* modal_kind_name(ModalKind kind) {
-  switch (kind) {
-    case ModalKind::stop: return "stop";
-    case ModalKind::turn_left: return "turn_left";
-    case ModalKind::turn_right: return "turn_right";
-    case ModalKind::step_forward: return "step_forward";
-    case ModalKind::step_backward: return "step_backward";
-    case ModalKind::sidestep_left: return "sidestep_left";
-    case ModalKind::sidestep_right: return "sidestep_right";
-  }
-  return "stop";
-}
-
 double wrap_angle(double a) {
   a = std::remainder(a, 2.0 * M_PI);
   return a <= -M_PI ? a + 2.0 * M_PI : a;

@@ -1,10 +1,10 @@
 // plugins/planners/docking/docking.hpp — seed 002 §V's docking phase: the robot's error to
 // the entry pose in door coordinates, the target zone, and the serial modal corrections
-// (port types "ModalCommand" and "DockingState").
+// (port type "DockingState"; the commands are plexus/types/modal_command.hpp's).
 //
 //   plexus::planners::DockingController ctl(DockingZone{}, DockingSteps{});
 //   const auto e = plexus::planners::door_error(robot_planar, entry.pose);
-//   plexus::planners::ModalCommand cmd = ctl.next(e);   // stop when in the zone
+//   plexus::ModalCommand cmd = ctl.next(e);              // stop when in the zone
 //   if (cmd.kind == ModalKind::step_forward) walk(cmd.amount);  // 0.025 m
 //
 // Door coordinates: origin at P_entry, x along P_entry's heading (the door's normal, into
@@ -15,23 +15,10 @@
 #include <string>
 
 #include "plexus/port_type.hpp"
+#include "plexus/types/modal_command.hpp"
 #include "plexus/types/navigation.hpp"
 
 namespace plexus::planners {
-
-// The walking controller's modal directives (seed 002 §IV–§V): one at a time, never combined.
-enum class ModalKind { stop, turn_left, turn_right, step_forward, step_backward, sidestep_left,
-                       sidestep_right };
-
-const char* modal_kind_name(ModalKind kind);
-
-// One modal directive: the kind and its size, metres for steps, radians for turns (>= 0).
-struct ModalCommand {
-  ModalKind kind = ModalKind::stop;
-  double amount = 0.0;
-  std::string frame_id = "base";  // the robot's own frame: x forward, y left
-  double stamp = 0.0;
-};
 
 // The robot's error to P_entry in door coordinates and whether it is inside the target zone.
 struct DockingState {
@@ -90,5 +77,4 @@ class DockingController {
 
 }  // namespace plexus::planners
 
-PLEXUS_PORT_TYPE(plexus::planners::ModalCommand, "ModalCommand")
 PLEXUS_PORT_TYPE(plexus::planners::DockingState, "DockingState")

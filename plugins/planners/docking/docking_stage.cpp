@@ -60,7 +60,7 @@ class Docking final : public plexus::Stage {
         .optional_input<plexus::Goal>("entry", "P_entry (doorway.entry); the last one seen "
                                                "is kept when empty")
         .output<plexus::planners::DockingState>("state", "door-frame error and in_zone")
-        .output<plexus::planners::ModalCommand>("command", "the next modal directive, stop in "
+        .output<plexus::ModalCommand>("command", "the next modal directive, stop in "
                                                            "the zone or without an entry")
         .param(ParamSpec::real("step", 0.025).unit("m").range(0.001, 0.2)
                    .doc("step length of forward/backward steps and sidesteps (seed: 2.5 cm)"))
@@ -97,10 +97,7 @@ class Docking final : public plexus::Stage {
     ModalCommand cmd;
     cmd.stamp = pose->stamp;
     if (entry_) {
-      const Eigen::Isometry3d& t = pose->world_from_sensor;
-      const plexus::PlanarPose robot{t.translation().x(), t.translation().y(),
-                                     std::atan2(t.linear()(1, 0), t.linear()(0, 0))};
-      const DoorError e = door_error(robot, *entry_);
+      const DoorError e = door_error(plexus::planar_pose_of(pose->world_from_sensor), *entry_);
       state.dx = e.dx;
       state.dy = e.dy;
       state.dtheta = e.dtheta;
@@ -128,9 +125,6 @@ class Docking final : public plexus::Stage {
 
 plexus::PluginManifest manifest() {
   plexus::PluginManifest m("docking");
-  m.port_type<plexus::planners::ModalCommand>(
-      "one modal walking directive (seed 002 §IV-V): stop, turn_left/right (amount in rad), "
-      "step_forward/backward, sidestep_left/right (amount in m), in the robot's frame");
   m.port_type<plexus::planners::DockingState>(
       "the robot's error (dx, dy, dtheta) to the entry pose in door coordinates and whether it "
       "lies in the target zone");

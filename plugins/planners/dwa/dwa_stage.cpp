@@ -152,9 +152,7 @@ class DwaStage final : public plexus::Stage {
     if (goal) plexus::require_same_frame(grid->frame_id, goal->frame_id, "goal");
     plexus::require_valid(*pose, "dwa");
 
-    const Eigen::Isometry3d& T = pose->world_from_sensor;
-    const PlanarPose robot{T.translation().x(), T.translation().y(),
-                           std::atan2(T.linear()(1, 0), T.linear()(0, 0))};
+    const PlanarPose robot = plexus::planar_pose_of(pose->world_from_sensor);
     plexus::Results& r = ctx.results();
     plexus::Twist cmd;
     cmd.frame_id = base_frame_;

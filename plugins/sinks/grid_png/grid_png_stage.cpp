@@ -23,11 +23,6 @@
 namespace plexus::sinks {
 namespace {
 
-plexus::PlanarPose planar(const Eigen::Isometry3d& p) {
-  const Eigen::Matrix3d r = p.rotation();
-  return {p.translation().x(), p.translation().y(), std::atan2(r(1, 0), r(0, 0))};
-}
-
 void require_frame(const std::string& frame, const std::string& port,
                    const plexus::OccupancyGrid& grid) {
   if (frame != grid.frame_id)
@@ -96,14 +91,14 @@ class GridPng final : public plexus::Stage {
     if (goal) require_frame(goal->frame_id, "goal", *grid);
     const double spacing = 0.5 * grid->resolution;
     if (pose) {
-      robot_ = planar(pose->world_from_sensor);
+      robot_ = plexus::planar_pose_of(pose->world_from_sensor);
       extend(robot_trail_, *robot_, spacing);
     }
     if (truth) {
       for (const plexus::OdometrySample& s : truth->samples) {
         if (!s.has_pose) continue;
         require_frame(truth->frame_id, "truth", *grid);
-        truth_ = planar(s.pose);
+        truth_ = plexus::planar_pose_of(s.pose);
         extend(truth_trail_, *truth_, spacing);
       }
     }

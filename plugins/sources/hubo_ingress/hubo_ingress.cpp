@@ -161,21 +161,29 @@ double HuboIngress::clearance(double x, double y) const {
 }
 
 void HuboIngress::advance(double dt, const Eigen::Vector2d& command) {
+  advance(dt, command.x(), 0.0, command.y());
+}
+
+void HuboIngress::advance(double dt, double body_vx, double body_vy, double body_w) {
   const HuboIngressConfig& c = config_;
-  const double v = std::clamp(command.x(), -c.max_linear_speed, c.max_linear_speed);
-  const double w = std::clamp(command.y(), -c.max_angular_speed, c.max_angular_speed);
-  const double walking = (std::abs(v) > 1e-3 || std::abs(w) > 1e-3) ? 1.0 : 0.0;
+  const double vx = std::clamp(body_vx, -c.max_linear_speed, c.max_linear_speed);
+  const double vy = std::clamp(body_vy, -c.max_linear_speed, c.max_linear_speed);
+  const double w = std::clamp(body_w, -c.max_angular_speed, c.max_angular_speed);
+  const double walking =
+      (std::abs(vx) > 1e-3 || std::abs(vy) > 1e-3 || std::abs(w) > 1e-3) ? 1.0 : 0.0;
   const int steps = std::max(1, static_cast<int>(std::ceil(dt / kMaxStep - 1e-9)));
   const double h = dt / steps;
   for (int i = 0; i < steps && dt > 0.0; ++i) {
-    // The exact arc of the unicycle over h.
+    // The exact motion over h at a constant body velocity: the integral of R(yaw(s)) (vx, vy).
     double nx, ny;
     if (std::abs(w) > 1e-12) {
-      nx = x_ + v / w * (std::sin(yaw_ + w * h) - std::sin(yaw_));
-      ny = y_ - v / w * (std::cos(yaw_ + w * h) - std::cos(yaw_));
+      const double ds = std::sin(yaw_ + w * h) - std::sin(yaw_);
+      const double dc = std::cos(yaw_ + w * h) - std::cos(yaw_);
+      nx = x_ + (vx * ds + vy * dc) / w;
+      ny = y_ + (vy * ds - vx * dc) / w;
     } else {
-      nx = x_ + v * h * std::cos(yaw_);
-      ny = y_ + v * h * std::sin(yaw_);
+      nx = x_ + h * (vx * std::cos(yaw_) - vy * std::sin(yaw_));
+      ny = y_ + h * (vx * std::sin(yaw_) + vy * std::cos(yaw_));
     }
     const double here = clearance(x_, y_), there = clearance(nx, ny);
     bool contact;

@@ -91,6 +91,8 @@ class HuboIngress {
 
   // Walks `dt` seconds (≥ 0) at the command (clamped): v forward m/s, w rad/s.
   void advance(double dt, const Eigen::Vector2d& command);
+  // The same at a body velocity (vx forward, vy left m/s, w rad/s): a sidestep has vy only.
+  void advance(double dt, double vx, double vy, double w);
   // Camera `index` (0 upper, 1 lower) at now(); the noise depends on (seed, index, frame).
   void render(int index, std::uint64_t frame, HuboCameraFrame& out) const;
 

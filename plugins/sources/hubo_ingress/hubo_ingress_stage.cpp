@@ -11,11 +11,13 @@
 #include <vector>
 
 #include "hubo_ingress.hpp"
+#include "modal_walker.hpp"
 #include "plexus/error.hpp"
 #include "plexus/plugin_export.hpp"
 #include "plexus/stage.hpp"
 #include "plexus/types/cloud.hpp"
 #include "plexus/types/images.hpp"
+#include "plexus/types/modal_command.hpp"
 #include "plexus/types/navigation.hpp"
 #include "plexus/types/odometry.hpp"
 #include "plexus/types/pose.hpp"
@@ -77,6 +79,16 @@ HuboIngressConfig config_of(const Params& p) {
   return c;
 }
 
+ModalWalkerConfig walker_of(const Params& p) {
+  ModalWalkerConfig w;
+  w.walk_speed = p.real("walk_speed");
+  w.sidestep_speed = p.real("sidestep_speed");
+  w.turn_speed = p.real("turn_speed");
+  w.scale_error = p.real("step_scale_error");
+  w.yaw_drift = p.real("walk_yaw_drift") * kDeg;
+  return w;
+}
+
 void check_params(const Params& p) {
   const HuboIngressConfig c = config_of(p);
   const HuboIngress scene(c);
@@ -97,11 +109,6 @@ std::shared_ptr<Pose> pose_of(const Eigen::Isometry3d& world_from_sensor, double
   return pose;
 }
 
-PlanarPose planar_of(const Eigen::Isometry3d& pose) {
-  const Eigen::Matrix3d r = pose.linear();
-  return {pose.translation().x(), pose.translation().y(), std::atan2(r(1, 0), r(0, 0))};
-}
-
 class HuboIngressSource final : public Stage {
  public:
   static StageContract contract() {
@@ -112,7 +119,9 @@ class HuboIngressSource final : public Stage {
              "walking toward a golf-cart-like utility vehicle (2.4 x 1.2 m; the floor at "
              "floor_height between the seat and the dashboard, x in [-0.1, 0.5] m of the "
              "vehicle frame; roof on four pillars, pedals on the floor) past a few boxes. The "
-             "robot is a unicycle under the cmd_vel of the previous tick with gait sway "
+             "robot is a unicycle under the cmd_vel of the previous tick, or Hubo's modal "
+             "walking controller under its `command` (one directive at a time, run open loop "
+             "with a size error and heading slip), with gait sway "
              "(lateral and pitch at sway_frequency while walking); a step bringing it within "
              "robot_radius of a footprint is refused (a contact). Two head cameras (seed II: "
              "head_pitch down, pitch_difference apart, 320 x 240, hfov 60 deg) ray-cast "
@@ -121,11 +130,20 @@ class HuboIngressSource final : public Stage {
              "before the passenger-side doorway's midpoint facing in. Results: contacts, "
              "distance_walked, in_zone per frame (the robot within zone_x, zone_y, zone_theta "
              "of P_entry, door coordinates) and the errors dx, dy, dtheta_deg. The pipeline's "
-             "clock: frame f is stamped f / rate_hz; ends after `duration`. Deterministic for "
+             "clock: frame f is stamped f / rate_hz; ends after `duration`, or the tick after the "
+             "`goal` input says all_reached. Deterministic for "
              "a seed and a command sequence.")
         .optional_input<Twist>("cmd_vel", "the planner's command through a feedback edge "
                                           "(plan.cmd_vel@previous): linear.x m/s, angular.z "
-                                          "rad/s, held until the next tick; empty = stand");
+                                          "rad/s, held until the next tick; empty = stand")
+        .optional_input<ModalCommand>("command", "a modal directive through a feedback edge "
+                                                 "(mission.command@previous), run to its end "
+                                                 "at walk_speed, sidestep_speed or turn_speed; "
+                                                 "ignored while one runs, except stop; not "
+                                                 "with cmd_vel on the same tick")
+        .optional_input<Goal>("goal", "the mission's goal through a feedback edge "
+                                      "(mission.goal@previous): the run ends the tick after "
+                                      "it says all_reached");
     for (int i = 0; i < 2; ++i) {
       const std::string n = std::to_string(i);
       const std::string which = i == 0 ? "upper camera (0)" : "lower camera (1)";
@@ -212,6 +230,18 @@ class HuboIngressSource final : public Stage {
                         "one of a third of it is added)"))
         .param(ParamSpec::real("color_noise", d.color_noise).range(0.0, 50.0)
                    .doc("sigma of the colour's per-pixel noise, grey levels"))
+        .param(ParamSpec::real("walk_speed", 0.5).unit("m/s").range(0.01, 1.0)
+                   .doc("modal steps forward and backward (seed II: normal 0.5)"))
+        .param(ParamSpec::real("sidestep_speed", 0.15).unit("m/s").range(0.01, 1.0)
+                   .doc("modal sidesteps"))
+        .param(ParamSpec::real("turn_speed", 0.5).unit("rad/s").range(0.01, 1.0)
+                   .doc("modal turns in place"))
+        .param(ParamSpec::real("step_scale_error", 0.03).range(0.0, 0.3)
+                   .doc("sigma of a modal directive's executed size, relative, drawn per "
+                        "directive (open-loop walking)"))
+        .param(ParamSpec::real("walk_yaw_drift", 1.0).unit("deg/m").range(0.0, 20.0)
+                   .doc("sigma of the heading slip while stepping or sidestepping, drawn "
+                        "per directive"))
         .param(ParamSpec::real("zone_x", d.zone_x).unit("m").range(0.001, 1.0)
                    .doc("target zone half-depth (seed V: 0.1 m x 0.1 m x 5 deg)"))
         .param(ParamSpec::real("zone_y", d.zone_y).unit("m").range(0.001, 1.0)
@@ -224,25 +254,37 @@ class HuboIngressSource final : public Stage {
   void configure(const Params& p) override {
     check_params(p);
     scene_ = std::make_unique<HuboIngress>(config_of(p));
+    walker_ = std::make_unique<ModalWalker>(walker_of(p),
+                                            static_cast<std::uint64_t>(p.integer("seed")));
     rate_hz_ = p.real("rate_hz");
     duration_ = p.real("duration");
   }
 
   void process(StageContext& ctx) override {
     const double t = static_cast<double>(ctx.frame()) / rate_hz_;
-    if (t > duration_ + 1e-9) {
+    const auto goal = ctx.input<Goal>("goal");
+    if (t > duration_ + 1e-9 || (goal && goal->all_reached)) {
       ctx.end_of_stream();
       return;
     }
     ctx.set_stamp(t);
     // The command computed on the previous tick drives the walk since then.
-    command_.setZero();
-    if (const auto cmd = ctx.input<Twist>("cmd_vel")) {
+    const auto cmd = ctx.input<Twist>("cmd_vel");
+    const auto directive = ctx.input<ModalCommand>("command");
+    if (cmd && directive)
+      throw Error(ctx.stage_id() + ": both cmd_vel and command arrived on one tick; the robot "
+                                   "takes a velocity or a modal directive, connect one");
+    Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // vx, vy m/s, w rad/s
+    if (cmd) {
       if (!cmd->linear.allFinite() || !cmd->angular.allFinite())
-        throw Error("hubo_ingress: cmd_vel holds a NaN or infinity");
-      command_ = Eigen::Vector2d(cmd->linear.x(), cmd->angular.z());
+        throw Error(ctx.stage_id() + ": cmd_vel holds a NaN or infinity");
+      velocity = Eigen::Vector3d(cmd->linear.x(), 0.0, cmd->angular.z());
+      scene_->advance(t - scene_->now(), velocity.x(), 0.0, velocity.z());
+    } else {
+      if (directive && !walker_->command(*directive)) ctx.results().count("ignored_busy");
+      velocity = walker_->velocity();
+      walker_->advance(*scene_, t - scene_->now());
     }
-    scene_->advance(t - scene_->now(), command_);
     const HuboIngressConfig& c = scene_->config();
     for (int i = 0; i < 2; ++i) {
       const std::string n = std::to_string(i);
@@ -275,8 +317,8 @@ class HuboIngressSource final : public Stage {
     sample.stamp = t;
     sample.pose = scene_->world_from_base();
     sample.has_twist = true;
-    sample.linear = Eigen::Vector3d(command_.x(), 0.0, 0.0);
-    sample.angular = Eigen::Vector3d(0.0, 0.0, command_.y());
+    sample.linear = Eigen::Vector3d(velocity.x(), velocity.y(), 0.0);
+    sample.angular = Eigen::Vector3d(0.0, 0.0, velocity.z());
     truth->samples.push_back(sample);
     truth->from = last_tick_;
     truth->to = t;
@@ -285,7 +327,7 @@ class HuboIngressSource final : public Stage {
     last_tick_ = t;
 
     auto floor = std::make_shared<Path>();
-    const double yaw = planar_of(scene_->world_from_vehicle()).yaw;
+    const double yaw = planar_pose_of(scene_->world_from_vehicle()).yaw;
     const auto corners = scene_->floor_corners();
     for (std::size_t i = 0; i < corners.size(); ++i) {
       floor->poses.push_back({corners[i].x(), corners[i].y(), yaw});
@@ -293,7 +335,7 @@ class HuboIngressSource final : public Stage {
     }
     floor->stamp = t;
     auto entry = std::make_shared<Goal>();
-    entry->pose = planar_of(scene_->entry_pose());
+    entry->pose = planar_pose_of(scene_->entry_pose());
     entry->tolerance = c.zone_x;
     entry->all_reached = false;
     entry->stamp = t;
@@ -302,6 +344,7 @@ class HuboIngressSource final : public Stage {
     r.count("contacts", scene_->contacts() - contacts_);
     contacts_ = scene_->contacts();
     r.set("distance_walked", scene_->distance_walked());
+    r.set("directives", static_cast<double>(walker_->directives()));
     const EntryError e = scene_->entry_error();
     r.record("in_zone", e.in_zone ? 1.0 : 0.0);
     r.record("dx", e.dx);
@@ -315,7 +358,7 @@ class HuboIngressSource final : public Stage {
 
  private:
   std::unique_ptr<HuboIngress> scene_;
-  Eigen::Vector2d command_ = Eigen::Vector2d::Zero();  // v m/s, w rad/s
+  std::unique_ptr<ModalWalker> walker_;
   double rate_hz_ = 30.0;
   double duration_ = 120.0;
   double last_tick_ = 0.0;

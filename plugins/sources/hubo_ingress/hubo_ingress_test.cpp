@@ -12,9 +12,12 @@
 #include <opencv2/imgproc.hpp>
 
 #include "hubo_ingress.hpp"
+#include "modal_walker.hpp"
+#include "plexus/error.hpp"
 #include "plexus/testing/stage_harness.hpp"
 #include "plexus/types/cloud.hpp"
 #include "plexus/types/images.hpp"
+#include "plexus/types/modal_command.hpp"
 #include "plexus/types/navigation.hpp"
 #include "plexus/types/odometry.hpp"
 #include "plexus/types/pose.hpp"
@@ -179,6 +182,110 @@ TEST(HuboIngress, ColourIsTexturedAndRegistered) {
     const auto cloud = sim.output<Cloud>(std::string("cloud_") + n);
     EXPECT_EQ(cloud->points.width, static_cast<std::uint32_t>(depth->depth.cols));
   }
+}
+
+TEST(HuboIngress, ASidestepMovesAlongTheBodysLeftAxis) {
+  HuboIngressConfig c;
+  c.obstacles.clear();
+  c.start_yaw = 0.5;
+  HuboIngress scene(c);
+  scene.advance(2.0, 0.0, 0.1, 0.0);
+  EXPECT_NEAR(scene.x(), -0.2 * std::sin(0.5), 1e-12);
+  EXPECT_NEAR(scene.y(), 0.2 * std::cos(0.5), 1e-12);
+  EXPECT_NEAR(scene.yaw(), 0.5, 1e-12);
+  // With a turn: the exact integral of R(yaw(s)) (vx, vy), against fine Euler steps.
+  HuboIngress arc(c), euler(c);
+  arc.advance(1.0, 0.3, -0.1, 0.4);
+  double x = euler.x(), y = euler.y(), yaw = euler.yaw();
+  for (int k = 0; k < 1000000; ++k) {
+    const double h = 1e-6, mid = yaw + 0.4 * h / 2;
+    x += h * (0.3 * std::cos(mid) + 0.1 * std::sin(mid));
+    y += h * (0.3 * std::sin(mid) - 0.1 * std::cos(mid));
+    yaw += 0.4 * h;
+  }
+  EXPECT_NEAR(arc.x(), x, 1e-9);
+  EXPECT_NEAR(arc.y(), y, 1e-9);
+  EXPECT_NEAR(arc.yaw(), 0.9, 1e-12);
+}
+
+TEST(ModalWalker, RunsEachDirectiveToItsEndOneAtATime) {
+  HuboIngressConfig c;
+  c.obstacles.clear();
+  HuboIngress scene(c);
+  ModalWalkerConfig w;
+  w.scale_error = 0.0;
+  w.yaw_drift = 0.0;
+  ModalWalker walker(w, 1);
+  ASSERT_TRUE(walker.command({ModalKind::step_forward, 0.6}));  // 1.2 s at 0.5 m/s
+  EXPECT_FALSE(walker.command({ModalKind::turn_left, 1.0}));    // busy: ignored
+  EXPECT_EQ(walker.ignored(), 1);
+  for (int k = 0; k < 30; ++k) walker.advance(scene, 1.0 / 30);
+  EXPECT_TRUE(walker.busy());
+  EXPECT_NEAR(scene.x(), 0.5, 1e-9);
+  for (int k = 0; k < 30; ++k) walker.advance(scene, 1.0 / 30);
+  EXPECT_FALSE(walker.busy());
+  EXPECT_NEAR(scene.x(), 0.6, 1e-9);  // stopped at 0.6, stood for the rest
+  EXPECT_NEAR(scene.y(), 0.0, 1e-12);
+  ASSERT_TRUE(walker.command({ModalKind::turn_left, M_PI / 2}));
+  walker.advance(scene, 4.0);
+  EXPECT_NEAR(scene.yaw(), M_PI / 2, 1e-9);
+  ASSERT_TRUE(walker.command({ModalKind::sidestep_right, 0.15}));  // 1 s at 0.15 m/s
+  walker.advance(scene, 2.0);
+  EXPECT_NEAR(scene.x(), 0.75, 1e-9);  // facing +y, its right is +x
+  EXPECT_NEAR(scene.y(), 0.0, 1e-9);
+  ASSERT_TRUE(walker.command({ModalKind::step_backward, 0.2}));
+  walker.advance(scene, 0.1);
+  ASSERT_TRUE(walker.command({ModalKind::stop, 0.0}));  // ends it at once
+  EXPECT_FALSE(walker.busy());
+  walker.advance(scene, 1.0);
+  EXPECT_NEAR(scene.y(), -0.05, 1e-9);
+  EXPECT_EQ(walker.directives(), 4);
+  EXPECT_THROW(walker.command({ModalKind::step_forward, -0.1}), Error);
+  EXPECT_THROW(walker.command({ModalKind::turn_left, std::nan("")}), Error);
+}
+
+TEST(ModalWalker, OpenLoopErrorsAreDrawnPerDirectiveAndRepeatForASeed) {
+  HuboIngressConfig c;
+  c.obstacles.clear();
+  const auto walk = [&](std::uint64_t seed) {
+    HuboIngress scene(c);
+    ModalWalker walker(ModalWalkerConfig{}, seed);
+    for (int i = 0; i < 4; ++i) {
+      walker.command({ModalKind::step_forward, 0.5});
+      walker.advance(scene, 2.0);
+    }
+    return Eigen::Vector3d(scene.x(), scene.y(), scene.yaw());
+  };
+  const Eigen::Vector3d a = walk(3), b = walk(3), other = walk(4);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, other);
+  // 4 x 0.5 m with 3 % per directive and 1 deg/m slip: near 2 m, not exactly.
+  EXPECT_NEAR(a.x(), 2.0, 0.2);
+  EXPECT_GT(std::abs(a.x() - 2.0), 1e-6);
+  EXPECT_GT(std::abs(a.z()), 1e-6);
+  EXPECT_LT(std::abs(a.z()), 0.3);
+}
+
+TEST(HuboIngress, TheStageTakesModalDirectivesAndEndsOnAReachedGoal) {
+  StageHarness sim("hubo_ingress",
+                   "{obstacles: [], step_scale_error: 0, walk_yaw_drift: 0, rate_hz: 10}");
+  sim.run();  // frame 0 at t = 0
+  sim.set_input("command", ModalCommand{ModalKind::step_forward, 0.2});
+  sim.run();  // t = 0.1: 0.05 m walked
+  sim.clear_inputs();
+  for (int k = 0; k < 5; ++k) sim.run();
+  const auto truth = sim.output<Odometry>("truth");
+  EXPECT_NEAR(truth->samples.back().pose.translation().x(), 0.2, 0.03 + 1e-9);  // the sway
+  EXPECT_EQ(sim.results().summaries().at("directives"), Results::Summary(1.0));
+  sim.set_input("command", ModalCommand{ModalKind::step_forward, 0.2});
+  sim.set_input("cmd_vel", command(0.1, 0.0));
+  EXPECT_THROW(sim.run(), Error);
+  sim.clear_inputs();
+  Goal done;
+  done.all_reached = true;
+  sim.set_input("goal", done);
+  sim.run();
+  EXPECT_TRUE(sim.ended());
 }
 
 TEST(HuboIngress, FollowsATwistAsAUnicycle) {

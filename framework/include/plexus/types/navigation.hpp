@@ -13,7 +13,9 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
+#include <cmath>
+
+#include <Eigen/Geometry>
 
 #include "plexus/port_type.hpp"
 
@@ -24,6 +26,12 @@ struct PlanarPose {
   double y = 0.0;
   double yaw = 0.0;  // radians, about z
 };
+
+// A 3-D pose's planar part in its z-up frame: the position's x, y and the heading of its x axis.
+inline PlanarPose planar_pose_of(const Eigen::Isometry3d& pose) {
+  const auto& r = pose.linear();
+  return {pose.translation().x(), pose.translation().y(), std::atan2(r(1, 0), r(0, 0))};
+}
 
 // A planned path: poses from the start to the goal.
 struct Path {
