@@ -39,13 +39,11 @@ stages:
   doorway:
     use: doorway
     inputs: { cloud: vehicle.cloud, robot: ground.rectification }
-    # The seed's two free variables: the centreline through the vehicle's centre (4, 0) at its
-    # yaw -90 deg, the floor's offset along it within the body and its length; the length is
-    # bounded to seat-to-dashboard gaps of 0.4-0.8 m: with the default 1.2 m the area bonus grows
-    # the rectangle over the unseen cells behind the seat and the dashboard (length 1.2, 2000
-    # impingements).
+    # The seed's two free variables: the centreline through the vehicle's centre (4, 0) at
+    # -90 deg; the floor's offset along it and its length (doorway's min_fill stops it at the
+    # seat and dashboard faces, no length bound needed).
     params: { mode: axis_known, axis: [4.0, 0.0, -90.0], vehicle_width: 1.2,
-              along_range: [-1.2, 1.2], length_range: [0.4, 0.8], standoff: 0.25 }
+              along_range: [-1.2, 1.2], standoff: 0.25 }
 
   dock:
     use: docking

@@ -4,3 +4,7 @@ if(PLEXUS_BUILD_TESTS)
   plexus_add_test(NAME doorway_test SOURCES doorway_test.cpp
                   LIBRARIES plexus_doorway_objects)
 endif()
+if(PLEXUS_BUILD_TESTS)
+  plexus_add_test(NAME doorway_hubo_test SOURCES doorway_hubo_test.cpp doorway.cpp
+                  LIBRARIES plexus_hubo_ingress_objects opencv_core)
+endif()

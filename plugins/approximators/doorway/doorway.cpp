@@ -63,10 +63,47 @@ bool fit_horizontal_plane(const std::vector<Eigen::Vector3d>& pts, const Doorway
 
 struct Cells {
   std::vector<Eigen::Vector2d> in, out;  // centres of cells holding inliers / outliers
+  double fill = 1.0;  // the share of the floor's cells that hold an inlier: its seen density
 };
 
+// The floor's fill: inlier cells over the cells of their morphological closing (radius
+// `closing` cells), i.e. the floor region with the gaps between the scan lines filled. A floor
+// seen at a grazing angle from afar leaves every other 2 cm cell empty (its rows of pixels are
+// 3-4 cm apart on it): P(R) of the true rectangle is then about 0.4, not 1, and a fixed
+// threshold or bonus on P(R) means something else at every distance.
+double inlier_fill(const std::vector<std::array<std::int64_t, 2>>& in_cells, int closing) {
+  if (in_cells.empty()) return 1.0;
+  std::int64_t x0 = in_cells[0][0], x1 = x0, y0 = in_cells[0][1], y1 = y0;
+  for (const auto& c : in_cells) {
+    x0 = std::min(x0, c[0]); x1 = std::max(x1, c[0]);
+    y0 = std::min(y0, c[1]); y1 = std::max(y1, c[1]);
+  }
+  const std::int64_t m = 2 * closing;  // the dilation's reach and the erosion's beyond it
+  const std::int64_t w = x1 - x0 + 1 + 2 * m, h = y1 - y0 + 1 + 2 * m;
+  if (w * h > 50'000'000) return 1.0;  // a floor kilometres wide: no density correction
+  std::vector<unsigned char> grid(std::size_t(w * h), 0), dilated(grid.size(), 0);
+  const auto at = [&](std::int64_t x, std::int64_t y) { return std::size_t(y * w + x); };
+  for (const auto& c : in_cells) grid[at(c[0] - x0 + m, c[1] - y0 + m)] = 1;
+  for (std::int64_t y = closing; y < h - closing; ++y)
+    for (std::int64_t x = closing; x < w - closing; ++x) {
+      if (!grid[at(x, y)]) continue;
+      for (std::int64_t dy = -closing; dy <= closing; ++dy)
+        for (std::int64_t dx = -closing; dx <= closing; ++dx) dilated[at(x + dx, y + dy)] = 1;
+    }
+  std::size_t closed = 0;
+  for (std::int64_t y = closing; y < h - closing; ++y)
+    for (std::int64_t x = closing; x < w - closing; ++x) {
+      bool all = dilated[at(x, y)] != 0;
+      for (std::int64_t dy = -closing; all && dy <= closing; ++dy)
+        for (std::int64_t dx = -closing; all && dx <= closing; ++dx)
+          all = dilated[at(x + dx, y + dy)] != 0;
+      closed += std::size_t(all);
+    }
+  return closed == 0 ? 1.0 : std::min(1.0, double(in_cells.size()) / double(closed));
+}
+
 Cells occupancy(const std::vector<Eigen::Vector3d>& pts, const std::vector<char>& inlier,
-                double cell) {
+                double cell, int closing) {
   std::unordered_map<std::uint64_t, unsigned char> flags;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const std::int64_t ix = std::int64_t(std::floor(pts[i].x() / cell));
@@ -74,10 +111,15 @@ Cells occupancy(const std::vector<Eigen::Vector3d>& pts, const std::vector<char>
     flags[(std::uint64_t(std::uint32_t(ix)) << 32) | std::uint32_t(iy)] |= inlier[i] ? 1 : 2;
   }
   Cells c;
+  std::vector<std::array<std::int64_t, 2>> in_cells;
   for (const auto& [key, f] : flags) {
-    const double x = (double(std::int32_t(std::uint32_t(key >> 32))) + 0.5) * cell;
-    const double y = (double(std::int32_t(std::uint32_t(key & 0xffffffffu))) + 0.5) * cell;
-    if (f & 1) c.in.emplace_back(x, y);
+    const std::int64_t ix = std::int32_t(std::uint32_t(key >> 32));
+    const std::int64_t iy = std::int32_t(std::uint32_t(key & 0xffffffffu));
+    const double x = (double(ix) + 0.5) * cell, y = (double(iy) + 0.5) * cell;
+    if (f & 1) {
+      c.in.emplace_back(x, y);
+      in_cells.push_back({ix, iy});
+    }
     if (f & 2) c.out.emplace_back(x, y);
   }
   // Hash order is not portable: sort so that sums, and so the search, are deterministic.
@@ -86,6 +128,7 @@ Cells occupancy(const std::vector<Eigen::Vector3d>& pts, const std::vector<char>
   };
   std::sort(c.in.begin(), c.in.end(), less);
   std::sort(c.out.begin(), c.out.end(), less);
+  c.fill = inlier_fill(in_cells, closing);
   return c;
 }
 
@@ -98,15 +141,19 @@ struct Rect {
   }
 };
 
-// P(R) = (N_in − N_out)/A with N and A in cells (so P is a fraction, at most 1), plus the
-// area bonus.
-double score(const Rect& r, const Cells& cells, const DoorwayOptions& o) {
-  const double area = r.length * r.width;
+// A·(P(R) − min_fill·fill) with P(R) = (N_in − N_out)/A, N and A in cells: the seed's P(R)
+// alone is flat over every rectangle inside a uniformly seen floor and highest on the smallest
+// one that avoids an impingement (the pedals); weighted by the area it grows R while R's cells
+// are floor more often than min_fill of the floor's seen density, and stops where the floor
+// does (seat, dashboard: empty or outlier cells). Returned divided by the area, as P(R) is.
+double score(const Rect& r, const Cells& cells, const DoorwayOptions& o, double& p_of_r) {
+  const double area = r.length * r.width / (o.cell * o.cell);
   if (area <= 0) return -1e300;
   int n_in = 0, n_out = 0;
   for (const auto& p : cells.in) n_in += r.contains(p);
   for (const auto& p : cells.out) n_out += r.contains(p);
-  return (n_in - n_out) / (area / (o.cell * o.cell)) + o.area_bonus * area;
+  p_of_r = (n_in - n_out) / area;
+  return (n_in - n_out - o.min_fill * cells.fill * area) * (o.cell * o.cell);
 }
 
 Rect to_rect(const std::vector<double>& v, const DoorwayOptions& o) {
@@ -119,7 +166,7 @@ Rect to_rect(const std::vector<double>& v, const DoorwayOptions& o) {
 
 // Cross-entropy search: uniform samples in the bounds first, then Gaussians fitted to the
 // elite of each iteration; the best rectangle ever sampled wins.
-Rect search(const Cells& cells, const DoorwayOptions& o, std::mt19937& rng, double& best_score) {
+Rect search(const Cells& cells, const DoorwayOptions& o, std::mt19937& rng, double& best_p) {
   std::vector<double> lo, hi;
   if (o.axis_known) {
     lo = {o.along_range[0], o.length_range[0]};
@@ -142,7 +189,8 @@ Rect search(const Cells& cells, const DoorwayOptions& o, std::mt19937& rng, doub
   std::vector<double> mean(dim), sigma(dim);
   std::vector<std::pair<double, std::vector<double>>> pop(std::size_t(o.samples));
   std::vector<double> best(dim);
-  best_score = -1e300;
+  double best_score = -1e300;
+  best_p = 0.0;
   for (int it = 0; it < o.iterations; ++it) {
     for (auto& [s, v] : pop) {
       v.resize(dim);
@@ -154,9 +202,11 @@ Rect search(const Cells& cells, const DoorwayOptions& o, std::mt19937& rng, doub
           v[k] = std::clamp(v[k], lo[k], hi[k]);
         }
       }
-      s = score(to_rect(v, o), cells, o);
+      double p_of_r = 0.0;
+      s = score(to_rect(v, o), cells, o, p_of_r);
       if (s > best_score) {
         best_score = s;
+        best_p = p_of_r;
         best = v;
       }
     }
@@ -193,10 +243,13 @@ FloorRectangle find_doorway(const Cloud& cloud, const DoorwayOptions& o,
     impinging->frame_id = cloud.frame_id;
     impinging->stamp = cloud.stamp;
   }
+  // The slice bounds the floor's height (§III); its points scatter about it by the sensor's
+  // noise, so a floor at 0.40 m keeps the half of its points above 0.40 m.
+  const double z_min = o.slice_min - o.plane_distance, z_max = o.slice_max + o.plane_distance;
   std::vector<Eigen::Vector3d> slice;
   for (const auto& p : cloud.points)
-    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && p.z >= o.slice_min &&
-        p.z <= o.slice_max)
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && p.z >= z_min &&
+        p.z <= z_max)
       slice.emplace_back(p.x, p.y, p.z);
   r.slice_points = slice.size();
   if (cloud.points.empty()) {
@@ -218,7 +271,8 @@ FloorRectangle find_doorway(const Cloud& cloud, const DoorwayOptions& o,
     r.why = "no floor: " + std::to_string(r.inliers) + " horizontal plane inliers";
     return r;
   }
-  const Cells cells = occupancy(slice, inlier, o.cell);
+  const Cells cells = occupancy(slice, inlier, o.cell, o.closing);
+  r.fill = cells.fill;
   const Rect best = search(cells, o, rng, r.score);
   r.found = true;
   r.cx = best.cx;

@@ -35,7 +35,8 @@ struct FloorRectangle {
   int edge = -1;                           // the side facing the robot: the doorway
   Eigen::Vector2d edge_a = Eigen::Vector2d::Zero(), edge_b = Eigen::Vector2d::Zero();
   PlanarPose entry;               // P_entry: stand-off before the edge's midpoint, facing in
-  double score = 0.0;             // P(R) (+ the area bonus) of the rectangle found
+  double score = 0.0;             // P(R) of the rectangle found
+  double fill = 1.0;              // the floor's seen density (inlier cells / closed region)
   std::size_t slice_points = 0, inliers = 0, impingements = 0;
   std::string frame_id;
   double stamp = 0.0;
@@ -48,7 +49,9 @@ struct DoorwayOptions {
   int ransac_iterations = 300;
   std::size_t min_inliers = 50;
   double cell = 0.02;                         // occupancy cell of N_in / N_out / A, m
-  double area_bonus = 0.3;                    // per m², breaks P(R)'s ties toward larger R
+  double min_fill = 0.25;                      // R grows while its cells are floor this often,
+                                              // relative to the floor's seen density
+  int closing = 1;                            // cells: the closing that measures that density
   int iterations = 10;                        // cross-entropy iterations (§III: 10)
   int samples = 200;                          // rectangles per iteration
   double elite_fraction = 0.1;

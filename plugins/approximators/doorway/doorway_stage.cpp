@@ -42,14 +42,19 @@ DoorwayOptions read_doorway(const plexus::Params& p) {
   o.ransac_iterations = int(p.integer("ransac_iterations"));
   o.min_inliers = std::size_t(p.integer("min_inliers"));
   o.cell = p.real("cell");
-  o.area_bonus = p.real("area_bonus");
+  o.min_fill = p.real("min_fill");
+  o.closing = int(p.integer("closing"));
   o.iterations = int(p.integer("iterations"));
   o.samples = int(p.integer("samples"));
   o.elite_fraction = p.real("elite_fraction");
   o.seed = std::uint32_t(p.integer("seed"));
   o.axis_known = p.string("mode") == "axis_known";
-  o.axis = numbers<3>(p, "axis");
-  o.axis[2] *= kDeg;
+  if (p.has("axis")) {
+    if (!o.axis_known)
+      throw plexus::ParamError("axis", "is the centreline of mode axis_known; mode is general");
+    o.axis = numbers<3>(p, "axis");
+    o.axis[2] *= kDeg;
+  }
   o.vehicle_width = p.real("vehicle_width");
   o.along_range = numbers<2>(p, "along_range");
   o.length_range = numbers<2>(p, "length_range");
@@ -77,19 +82,25 @@ class Doorway final : public plexus::Stage {
     using plexus::ParamSpec;
     return plexus::ContractBuilder("doorway", plexus::StageKind::approximator)
         .doc("Seed 002 §III: the vehicle floor behind a doorway. The floor slice "
-             "z in [slice_min, slice_max] of a rectified cloud (z up, ground at 0), a RANSAC "
-             "plane whose normal is within max_tilt_deg of vertical, and the rectangle R "
-             "maximising P(R) = (N_in - N_out)/A (floor-plane inlier and outlier cells of the "
-             "slice inside R, A its area in cells) plus area_bonus * A, by a cross-entropy "
-             "search of `iterations` rounds, deterministic for `seed`. mode axis_known: the "
-             "vehicle's centreline `axis` and `vehicle_width` are given, the free variables are "
+             "z in [slice_min, slice_max] (widened by plane_distance) of a rectified cloud (z "
+             "up, ground at 0), a RANSAC plane whose normal is within max_tilt_deg of "
+             "vertical, and the rectangle R maximising A * (P(R) - min_fill * fill), P(R) = "
+             "(N_in - N_out)/A the seed's score (floor-plane inlier and outlier cells of the "
+             "slice inside R, A its area in cells), fill the floor's seen density, by a "
+             "cross-entropy search of `iterations` rounds, deterministic for `seed`. mode "
+             "axis_known: the vehicle's centreline (parameter `axis`, or input `vehicle` on "
+             "frames where it arrives) and `vehicle_width` are given, the free variables are "
              "the centre along the axis and the length (the seed's case); general: centre, yaw, "
              "length, width within bounds. The doorway is the side facing the robot, P_entry "
              "`standoff` before its midpoint facing in; impingements are the points above the "
-             "floor inside R. Results: found, length, width, impingements, score.")
+             "floor inside R. Results: found, length, width, impingements, score; counts "
+             "no_floor, no_axis.")
         .input<plexus::Cloud>("cloud", "the vehicle's points, rectified: z up, ground at 0")
         .optional_input<plexus::Pose>("robot", "the robot in the cloud's frame: picks the "
                                                "doorway side (default: the frame's origin)")
+        .optional_input<plexus::Pose>("vehicle", "axis_known: the vehicle frame in the cloud's "
+                                                 "frame (origin on the ground at the body's "
+                                                 "centre, x forward): the axis on this frame")
         .output<plexus::approximators::FloorRectangle>("floor", "the floor rectangle, plane, "
                                                                 "doorway edge, P_entry, or "
                                                                 "found = false and why")
@@ -109,9 +120,13 @@ class Doorway final : public plexus::Stage {
                    .doc("fewer plane inliers: no floor"))
         .param(ParamSpec::real("cell", 0.02).unit("m").range(0.002, 0.5)
                    .doc("cell of the counts N_in, N_out and of A: about the point spacing"))
-        .param(ParamSpec::real("area_bonus", 0.3).unit("1/m^2").at_least(0.0)
-                   .doc("added per m^2 of R: P(R) is flat over rectangles inside a uniformly "
-                        "seen floor, this picks the largest; 0 is the seed's P(R) alone"))
+        .param(ParamSpec::real("min_fill", 0.25).range(0.0, 1.0)
+                   .doc("R grows over cells while they are floor more often than this share of "
+                        "the floor's seen density: below it a cell costs more than it brings "
+                        "(P(R) alone is flat inside a seen floor and shrinks R off the pedals)"))
+        .param(ParamSpec::integer("closing", 1).range(0, 10)
+                   .doc("cells: the morphological closing of the inlier cells whose fill is "
+                        "the floor's seen density (fills the gaps between far scan lines)"))
         .param(ParamSpec::integer("iterations", 10).range(1, 1000)
                    .doc("cross-entropy iterations (§III: 10 suffice)"))
         .param(ParamSpec::integer("samples", 200).range(10, 100000).doc("rectangles per iteration"))
@@ -120,9 +135,10 @@ class Doorway final : public plexus::Stage {
         .param(ParamSpec::integer("seed", 1).range(0, 4294967295).doc("random seed"))
         .param(ParamSpec::choice("mode", "axis_known", {"axis_known", "general"})
                    .doc("axis_known: the seed's 2 free variables; general: 5"))
-        .param(ParamSpec::numbers("axis", {0.0, 0.0, 0.0}).size(3)
+        .param(ParamSpec::numbers("axis").size(3)
                    .doc("axis_known: a point x, y (m) of the vehicle's centreline and its yaw "
-                        "(deg)"))
+                        "(deg); on frames where input `vehicle` arrives that pose replaces it; "
+                        "without either a frame has no floor (why: no axis)"))
         .param(ParamSpec::real("vehicle_width", 1.2).unit("m").range(0.1, 5.0)
                    .doc("axis_known: the rectangle's width (§III: about the vehicle's)"))
         .param(ParamSpec::numbers("along_range", {-2.0, 2.0}).size(2).unit("m")
@@ -146,7 +162,10 @@ class Doorway final : public plexus::Stage {
         .build();
   }
 
-  void configure(const plexus::Params& p) override { options_ = read_doorway(p); }
+  void configure(const plexus::Params& p) override {
+    options_ = read_doorway(p);
+    has_axis_ = p.has("axis");
+  }
 
   void process(plexus::StageContext& ctx) override {
     const auto cloud = ctx.input<plexus::Cloud>("cloud");
@@ -155,8 +174,22 @@ class Doorway final : public plexus::Stage {
       plexus::require_valid(*pose, ctx.stage_id() + ": input 'robot'");
       robot = pose->world_from_sensor.translation().head<2>();
     }
+    DoorwayOptions options = options_;
+    bool have_axis = has_axis_;
+    if (const auto vehicle = ctx.input<plexus::Pose>("vehicle")) {
+      options.axis = axis_from_vehicle(*vehicle, *cloud, ctx.stage_id());
+      have_axis = true;
+    }
     plexus::Cloud impinging;
-    FloorRectangle r = find_doorway(*cloud, options_, robot, &impinging);
+    FloorRectangle r;
+    if (options.axis_known && !have_axis) {
+      r.frame_id = impinging.frame_id = cloud->frame_id;
+      r.stamp = impinging.stamp = cloud->stamp;
+      r.why = "no axis: mode axis_known needs parameter 'axis' or a 'vehicle' pose";
+      ctx.results().count("no_axis");
+    } else {
+      r = find_doorway(*cloud, options, robot, &impinging);
+    }
     plexus::Path edge;
     edge.frame_id = cloud->frame_id;
     edge.stamp = cloud->stamp;
@@ -176,7 +209,7 @@ class Doorway final : public plexus::Stage {
       ctx.results().record("floor_height", r.height);
       ctx.results().record("score", r.score);
       ctx.results().record("impingements", double(r.impingements));
-    } else {
+    } else if (have_axis || !options.axis_known) {
       ctx.results().count("no_floor");
     }
     ctx.output("edge", std::move(edge));
@@ -185,7 +218,27 @@ class Doorway final : public plexus::Stage {
   }
 
  private:
+  // The centreline of axis_known from the vehicle frame: its origin and the yaw of its x axis.
+  std::array<double, 3> axis_from_vehicle(const plexus::Pose& vehicle, const plexus::Cloud& cloud,
+                                          const std::string& stage) const {
+    const std::string who = stage + ": input 'vehicle'";
+    if (!options_.axis_known)
+      throw plexus::Error(who + " gives the axis of mode axis_known; mode is general");
+    plexus::require_valid(vehicle, who);
+    if (!vehicle.frame_id.empty() && !cloud.frame_id.empty() && vehicle.frame_id != cloud.frame_id)
+      throw plexus::Error(who + " is in frame '" + vehicle.frame_id + "', the cloud in '" +
+                          cloud.frame_id + "': expected the vehicle in the cloud's frame");
+    const Eigen::Vector3d forward = vehicle.world_from_sensor.linear().col(0);
+    if (forward.head<2>().norm() < 0.5)
+      throw plexus::Error(who + ": its x axis is " +
+                          std::to_string(std::asin(std::min(1.0, std::abs(forward.z()))) / kDeg) +
+                          " deg from the ground plane, expected a vehicle standing on it");
+    const Eigen::Vector3d origin = vehicle.world_from_sensor.translation();
+    return {origin.x(), origin.y(), std::atan2(forward.y(), forward.x())};
+  }
+
   DoorwayOptions options_;
+  bool has_axis_ = false;
 };
 
 plexus::PluginManifest manifest() {

@@ -5,11 +5,13 @@
 //
 //   ninja -C build doorway_test && PLEXUS_PLUGIN_PATH=build/lib/plexus/plugins build/tests/doorway_test
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <plexus/testing/gtest.hpp>
 #include <plexus/types/cloud.hpp>
 #include <plexus/types/navigation.hpp>
+#include <plexus/types/pose.hpp>
 
 #include "doorway.hpp"
 
@@ -146,7 +148,7 @@ TEST(Doorway, IsDeterministicForASeed) {
 }
 
 TEST(Doorway, EmptyAndFloorlessCloudsAreAClearResult) {
-  plexus::testing::StageHarness door("doorway", "{}");
+  plexus::testing::StageHarness door("doorway", "{axis: [0, 0, 0]}");
   plexus::Cloud empty;
   empty.frame_id = "world";
   door.set_input("cloud", empty);
@@ -171,6 +173,114 @@ TEST(Doorway, EmptyAndFloorlessCloudsAreAClearResult) {
   EXPECT_FALSE(door.has_output("entry"));
   EXPECT_EQ(door.output<plexus::Cloud>("impingements")->size(), 0u);
   EXPECT_EQ(door.results().series().at("found").values(), (std::vector<double>{0, 0}));
+}
+
+// The axis from input `vehicle`: its origin and the yaw of its x axis, replacing a wrong
+// `axis` parameter on that frame; the same rectangle as with the right parameter.
+TEST(Doorway, VehiclePoseGivesTheAxis) {
+  const Truth t;
+  std::size_t impinging = 0;
+  const plexus::Cloud cloud = vehicle(t, impinging);
+  plexus::Pose car;
+  const Eigen::Vector2d origin = Eigen::Vector2d(t.cx, t.cy) - 0.4 * t.u();
+  car.world_from_sensor.translation() = Eigen::Vector3d(origin.x(), origin.y(), 0.0);
+  car.world_from_sensor.linear() = Eigen::AngleAxisd(t.yaw, Eigen::Vector3d::UnitZ()).matrix();
+  for (const char* axis : {"", ", axis: [-3.0, 2.0, 40.0]"}) {
+    plexus::testing::StageHarness door(
+        "doorway", std::string("{vehicle_width: 1.1, along_range: [-1, 1], standoff: 0.3") +
+                       axis + "}");
+    door.set_input("cloud", cloud);
+    door.set_input("vehicle", car);
+    door.run();
+    const auto r = door.output<FloorRectangle>("floor");
+    expect_truth(*r, t, 0.02, 0.03, 1e-9);
+    expect_entry(door.output<plexus::Goal>("entry")->pose, t, 0.3);
+    EXPECT_EQ(r->impingements, impinging);
+  }
+}
+
+// axis_known without the parameter and without a vehicle pose on the frame: a counted frame
+// saying so, no P_entry. A vehicle pose in general mode, non-finite, in another frame or
+// standing on its nose, and `axis` with mode general: errors naming what was expected.
+TEST(Doorway, MissingOrWrongAxisIsClear) {
+  const Truth t;
+  std::size_t impinging = 0;
+  const plexus::Cloud cloud = vehicle(t, impinging);
+  plexus::testing::StageHarness door("doorway", "{}");
+  door.set_input("cloud", cloud);
+  door.run();
+  EXPECT_FALSE(door.output<FloorRectangle>("floor")->found);
+  EXPECT_NE(door.output<FloorRectangle>("floor")->why.find("no axis"), std::string::npos);
+  EXPECT_FALSE(door.has_output("entry"));
+  EXPECT_EQ(door.results().counters().at("no_axis"), 1);
+  EXPECT_EQ(door.results().counters().count("no_floor"), 0u);
+
+  EXPECT_THROW(plexus::testing::StageHarness("doorway", "{mode: general, axis: [0, 0, 0]}"),
+               plexus::Error);
+  plexus::Pose car;
+  plexus::testing::StageHarness general("doorway", "{mode: general}");
+  general.set_input("cloud", cloud);
+  general.set_input("vehicle", car);
+  EXPECT_THROW(general.run(), plexus::Error);
+  plexus::Pose bad = car;
+  bad.world_from_sensor.translation().x() = std::nan("");
+  plexus::Pose elsewhere = car;
+  elsewhere.frame_id = "map";
+  plexus::Pose nose_down = car;
+  nose_down.world_from_sensor.linear() =
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).matrix();
+  for (const plexus::Pose& p : {bad, elsewhere, nose_down}) {
+    plexus::testing::StageHarness known("doorway", "{}");
+    known.set_input("cloud", cloud);
+    known.set_input("vehicle", p);
+    EXPECT_THROW(known.run(), plexus::Error);
+  }
+}
+
+// NaN points are skipped (the same rectangle with and without them); a non-finite robot pose
+// is an error; a cloud whose points are all NaN or outside the floor slice is a counted frame.
+TEST(Doorway, NonFinitePointsAndPosesAndAnEmptySlice) {
+  const Truth t;
+  std::size_t impinging = 0;
+  const plexus::Cloud clean = vehicle(t, impinging);
+  plexus::Cloud dirty = clean;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int i = 0; i < 500; ++i)
+    dirty.points.push_back(pcl::PointXYZ(i % 3 ? 1.6f : nan, i % 3 == 1 ? nan : 0.3f, nan));
+  DoorwayOptions o;
+  const Eigen::Vector2d point = Eigen::Vector2d(t.cx, t.cy) - 0.4 * t.u();
+  o.axis = {point.x(), point.y(), t.yaw};
+  o.vehicle_width = 1.1;
+  const FloorRectangle a = find_doorway(clean, o, Eigen::Vector2d::Zero());
+  const FloorRectangle b = find_doorway(dirty, o, Eigen::Vector2d::Zero());
+  ASSERT_TRUE(b.found) << b.why;
+  EXPECT_EQ(a.cx, b.cx);
+  EXPECT_EQ(a.length, b.length);
+  EXPECT_EQ(a.impingements, b.impingements);
+
+  plexus::testing::StageHarness door("doorway", "{axis: [0, 0, 0]}");
+  plexus::Pose robot;
+  robot.world_from_sensor.translation().y() = std::numeric_limits<double>::infinity();
+  door.set_input("cloud", clean);
+  door.set_input("robot", robot);
+  EXPECT_THROW(door.run(), plexus::Error);
+
+  plexus::Cloud outside_slice;
+  outside_slice.frame_id = "world";
+  for (int i = 0; i < 400; ++i) {
+    outside_slice.points.push_back(pcl::PointXYZ(0.01f * i, 0.0f, 0.02f));  // ground
+    outside_slice.points.push_back(pcl::PointXYZ(0.01f * i, 0.0f, 1.9f));   // roof
+    outside_slice.points.push_back(pcl::PointXYZ(nan, nan, nan));
+  }
+  plexus::testing::StageHarness counted("doorway", "{axis: [0, 0, 0]}");
+  counted.set_input("cloud", outside_slice);
+  counted.run();
+  const auto r = counted.output<FloorRectangle>("floor");
+  EXPECT_FALSE(r->found);
+  EXPECT_EQ(r->why, "no floor: 0 points in the floor slice");
+  EXPECT_EQ(r->slice_points, 0u);
+  EXPECT_EQ(counted.results().counters().at("no_floor"), 1);
+  EXPECT_FALSE(counted.has_output("entry"));
 }
 
 }  // namespace
