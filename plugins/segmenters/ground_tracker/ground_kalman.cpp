@@ -2,6 +2,7 @@
 //   GroundKalman kf(options); kf.reset(z0); kf.predict(); bool accepted = kf.update(z1);
 #include "ground_kalman.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -26,6 +27,7 @@ Eigen::Vector3d state_normal(const Eigen::Vector3d& state) {
 GroundKalman::GroundKalman(const GroundKalmanOptions& options)
     : q_(options.process_sigma.cwiseAbs2().asDiagonal()),
       r_(options.measurement_sigma.cwiseAbs2().asDiagonal()),
+      max_variance_(options.max_prediction_sigma.cwiseAbs2()),
       gate_(options.gate) {}
 
 void GroundKalman::reset(const Eigen::Vector3d& measurement) {
@@ -34,7 +36,11 @@ void GroundKalman::reset(const Eigen::Vector3d& measurement) {
   initialized_ = true;
 }
 
-void GroundKalman::predict() { p_ += q_; }
+void GroundKalman::predict() {
+  p_ += q_;
+  // P stays diagonal (Q, R diagonal, H = I), so capping the diagonal caps P.
+  for (int i = 0; i < 3; ++i) p_(i, i) = std::min(p_(i, i), max_variance_(i));
+}
 
 double GroundKalman::mahalanobis2(const Eigen::Vector3d& measurement) const {
   const Eigen::Vector3d y = measurement - x_;

@@ -23,6 +23,12 @@ struct GroundKalmanOptions {
   Eigen::Vector3d process_sigma{0.0087, 0.0087, 0.005};      // rad, rad, m per frame
   Eigen::Vector3d measurement_sigma{0.0175, 0.0175, 0.02};   // rad, rad, m
   double gate = 11.34;  // chi-square, 3 dof, 99 %
+  // The prediction's std stops growing here (P's diagonal capped at its square): with the
+  // ground out of view for seconds (the robot standing at the vehicle, seed 002, V) an
+  // unbounded P would widen the gate until the vehicle floor passes it. At the default the
+  // height gate is at most sqrt(11.34 * (0.03^2 + 0.02^2)) = 12.1 cm, under seed 002's lowest
+  // vehicle floor (0.15 m, III); the tilt gate 6.1 deg.
+  Eigen::Vector3d max_prediction_sigma{0.02625, 0.02625, 0.03};  // rad, rad, m
 
   EIGEN_MAKE_ALIGNED_OPERATOR_NEW
 };
@@ -39,7 +45,7 @@ class GroundKalman {
 
   bool initialized() const { return initialized_; }
   void reset(const Eigen::Vector3d& measurement);  // x = z, P = R
-  void predict();                                  // P += Q
+  void predict();  // P += Q, the diagonal capped at max_prediction_sigma^2
   // y' S^-1 y of a measurement against the current (predicted) state.
   double mahalanobis2(const Eigen::Vector3d& measurement) const;
   // Updates and returns true, or leaves the state unchanged and returns false when gated.
@@ -50,6 +56,7 @@ class GroundKalman {
 
  private:
   Eigen::Matrix3d q_, r_;
+  Eigen::Vector3d max_variance_;
   double gate_;
   Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d p_ = Eigen::Matrix3d::Zero();

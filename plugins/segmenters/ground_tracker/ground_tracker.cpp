@@ -15,15 +15,22 @@
 namespace plexus::segmenters {
 namespace {
 
-// The finite points within `range` of the origin, at most `max_points` of them, evenly spaced.
+// The finite points within `range` of the origin and, when `band` > 0, within `band` of the
+// plane `plane` (n . p + d = 0), at most `max_points` of them, evenly spaced.
 std::vector<int> nearby(const pcl::PointCloud<pcl::PointXYZ>& points, double range,
-                        std::size_t max_points) {
+                        std::size_t max_points, const Eigen::Vector4f& plane = {0, 0, 1, 0},
+                        float band = 0.0f, std::size_t* outside_band = nullptr) {
   std::vector<int> near;
   const float r2 = static_cast<float>(range * range);
   for (std::size_t i = 0; i < points.size(); ++i) {
     const auto& p = points[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
-    if (p.x * p.x + p.y * p.y + p.z * p.z <= r2) near.push_back(static_cast<int>(i));
+    if (p.x * p.x + p.y * p.y + p.z * p.z > r2) continue;
+    if (band > 0 && std::abs(plane.x() * p.x + plane.y() * p.y + plane.z() * p.z + plane.w()) > band) {
+      if (outside_band) ++*outside_band;
+      continue;
+    }
+    near.push_back(static_cast<int>(i));
   }
   if (near.size() <= max_points || max_points == 0) return near;
   std::vector<int> sampled;
@@ -101,8 +108,14 @@ GroundStep GroundTracker::step(const Cloud& cloud) {
   GroundStep s;
   const auto& o = options_;
   // Up to `candidates` planes, largest first; `take` says whether one is the ground.
-  auto search = [&](double range, auto take) {
-    std::vector<int> indices = nearby(cloud.points, range, o.max_points);
+  auto search = [&](double range, float band, auto take) {
+    Eigen::Vector4f plane(0, 0, 1, 0);
+    if (band > 0) {
+      plane.head<3>() = state_normal(kalman_.state()).cast<float>();
+      plane.w() = static_cast<float>(kalman_.state().z());
+    }
+    std::vector<int> indices =
+        nearby(cloud.points, range, o.max_points, plane, band, &s.outside_band);
     for (int c = 0; c < o.candidates; ++c) {
       PlaneFit fit = fit_plane(cloud.points, indices, o.distance_threshold, o.max_iterations);
       if (!fit.found || fit.inliers.size() < o.min_inliers) return false;
@@ -122,16 +135,24 @@ GroundStep GroundTracker::step(const Cloud& cloud) {
     return true;
   };
   if (!kalman_.initialized()) {
-    s.acquired = s.accepted = search(o.reacquire_range, reset);
+    s.acquired = s.accepted = search(o.reacquire_range, 0.0f, reset);
   } else {
     kalman_.predict();
-    s.accepted = search(o.range, [&](const Eigen::Vector3d& z) {
+    s.accepted = search(o.range, static_cast<float>(o.track_band), [&](const Eigen::Vector3d& z) {
       if (kalman_.update(z)) return true;
       ++s.gated;
       return false;
     });
-    if (!s.accepted && ++misses_ >= o.reacquire_after)
-      s.reacquired = s.accepted = search(o.reacquire_range, reset);
+    if (!s.accepted && ++misses_ >= o.reacquire_after) {
+      const double last_height = kalman_.state().z();
+      s.reacquired = s.accepted = search(o.reacquire_range, 0.0f, [&](const Eigen::Vector3d& z) {
+        if (o.reacquire_window > 0 && std::abs(z.z() - last_height) > o.reacquire_window) {
+          ++s.gated;
+          return false;
+        }
+        return reset(z);
+      });
+    }
   }
   if (s.accepted) misses_ = 0;
   s.has_ground = kalman_.initialized();

@@ -1,7 +1,8 @@
 // ground_tracker.hpp — the ground plane of seed 002, III, tracked over frames: RANSAC on the
-// nearby points, a Kalman filter with gating on the plane (ground_kalman.hpp), re-acquisition
-// from the nearest patch after `reacquire_after` frames without an accepted fit, and the
-// rectification that puts the ground at z = 0, z up.
+// nearby points near the predicted plane, a Kalman filter with gating on the plane
+// (ground_kalman.hpp), re-acquisition from the nearest patch (within a window of the last
+// height) after `reacquire_after` frames without an accepted fit, and the rectification that
+// puts the ground at z = 0, z up.
 //
 //   plexus::segmenters::GroundTracker tracker(options);
 //   plexus::segmenters::GroundStep step = tracker.step(cloud);     // one frame
@@ -27,6 +28,10 @@ namespace plexus::segmenters {
 
 struct GroundTrackerOptions {
   double range = 3.0;             // m, tracking fits use the finite points this near the origin
+  // m: ... and this near the predicted plane (0: all). Walking up to the vehicle (seed 002, V)
+  // its floor (0.15-0.40 m up, III) fills the lower view and the ground is a strip at the feet:
+  // among all points the strip is never one of the largest planes, among these it is the only.
+  double track_band = 0.1;
   double reacquire_range = 2.0;   // m, (re-)acquisition fits use the nearest patch only
   double distance_threshold = 0.02;  // m, RANSAC inlier distance
   int max_iterations = 200;          // RANSAC iterations per candidate plane
@@ -35,6 +40,10 @@ struct GroundTrackerOptions {
   double max_tilt = 0.5236;          // rad, a ground normal's largest angle from +z
   int candidates = 3;                // planes tried per frame (each gated one is removed)
   int reacquire_after = 15;          // frames without an accepted fit before re-acquiring
+  // m: a re-acquired plane's height is within this of the last estimate's (0: any). Standing
+  // at the vehicle (seed 002, V) the nearest patch is its floor, 0.15-0.40 m up (III): a
+  // window under 0.15 m keeps the re-acquisition off it.
+  double reacquire_window = 0.1;
   GroundKalmanOptions kalman;
 
   EIGEN_MAKE_ALIGNED_OPERATOR_NEW
@@ -59,6 +68,8 @@ struct GroundStep {
   bool reacquired = false;   // re-acquisition on this frame, after reacquire_after misses
   int gated = 0;             // candidate planes the gate rejected on this frame
   int too_tilted = 0;        // candidate planes steeper than max_tilt
+  std::size_t outside_band = 0;  // points within range but farther than track_band from the
+                                 // predicted plane (the vehicle floor beside the ground)
   GroundPlane plane;         // the estimate after this frame, in the cloud's frame
 };
 

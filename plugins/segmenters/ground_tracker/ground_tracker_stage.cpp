@@ -22,6 +22,7 @@ constexpr double kDeg = M_PI / 180.0;
 GroundTrackerOptions read_options(const plexus::Params& p) {
   GroundTrackerOptions o;
   o.range = p.real("range");
+  o.track_band = p.real("track_band");
   o.reacquire_range = p.real("reacquire_range");
   o.distance_threshold = p.real("distance_threshold");
   o.max_iterations = static_cast<int>(p.integer("max_iterations"));
@@ -35,6 +36,9 @@ GroundTrackerOptions read_options(const plexus::Params& p) {
   o.kalman.measurement_sigma = {p.real("measurement_tilt") * kDeg,
                                 p.real("measurement_tilt") * kDeg, p.real("measurement_height")};
   o.kalman.gate = p.real("gate");
+  o.kalman.max_prediction_sigma = {p.real("max_sigma_tilt") * kDeg, p.real("max_sigma_tilt") * kDeg,
+                                   p.real("max_sigma_height")};
+  o.reacquire_window = p.real("reacquire_window");
   if (o.min_inliers > o.max_points)
     throw plexus::ParamError("min_inliers", "min_inliers exceeds max_points, the points RANSAC "
                                             "sees: no plane could ever be accepted");
@@ -48,13 +52,15 @@ class GroundTrackerStage final : public plexus::Stage {
     const GroundTrackerOptions d;
     return plexus::ContractBuilder("ground_tracker", plexus::StageKind::segmenter)
         .doc("Tracks the ground plane and removes it (seed 002, III): RANSAC "
-             "(pcl::SACSegmentation) on the finite points within `range` of the origin, a "
-             "Kalman filter on (tilt_x, tilt_y, height) with random-walk process noise per "
-             "state (the walking sway) and a Mahalanobis gate on the innovation that rejects "
+             "(pcl::SACSegmentation) on the finite points within `range` of the origin and "
+             "`track_band` of the predicted plane, a Kalman filter on (tilt_x, tilt_y, height) "
+             "with random-walk process noise per state (the walking sway; the prediction's "
+             "std capped) and a Mahalanobis gate on the innovation that rejects "
              "height jumps to near-parallel planes such as a vehicle floor 0.15-0.40 m up "
              "(seed 002, V); a gated plane's inliers are removed and the next plane tried, up "
              "to `candidates`. After `reacquire_after` frames without an accepted fit, a fresh "
-             "RANSAC on the points within `reacquire_range` re-acquires the ground. Outputs "
+             "RANSAC on the points within `reacquire_range` re-acquires the ground within "
+             "`reacquire_window` of the last height. Outputs "
              "the cloud rectified (ground at z = 0, z up), the points with |z| > "
              "ground_threshold, the plane and the rectification. The input's +z must point "
              "roughly up (merge_clouds's head frame); before the first acquisition a frame is "
@@ -77,6 +83,10 @@ class GroundTrackerStage final : public plexus::Stage {
             .has_from_param(plexus::property::frame, "ground_frame")
         .param(ParamSpec::real("range", d.range).unit("m").at_least(0.1)
                    .doc("tracking fits use the finite points this near the origin"))
+        .param(ParamSpec::real("track_band", d.track_band).unit("m").at_least(0)
+                   .doc("tracking fits use only the points this near the predicted plane (0: "
+                        "all): under seed 002's lowest vehicle floor, 0.15 m, so the ground strip "
+                        "at the feet is found with the vehicle floor filling the view"))
         .param(ParamSpec::real("reacquire_range", d.reacquire_range).unit("m").at_least(0.1)
                    .doc("acquisition and re-acquisition fit the nearest patch: the points this "
                         "near the origin"))
@@ -96,6 +106,10 @@ class GroundTrackerStage final : public plexus::Stage {
                         "before the next RANSAC"))
         .param(ParamSpec::integer("reacquire_after", d.reacquire_after).range(1, 100000)
                    .doc("frames in a row without an accepted fit before re-acquiring"))
+        .param(ParamSpec::real("reacquire_window", d.reacquire_window).unit("m").at_least(0)
+                   .doc("a re-acquired plane's height is within this of the last estimate's "
+                        "(0: any): under seed 002's lowest vehicle floor, 0.15 m, so standing "
+                        "at the vehicle never re-acquires its floor"))
         .param(ParamSpec::real("sway_tilt_x", d.kalman.process_sigma.x() / kDeg).unit("deg")
                    .at_least(0).doc("process noise of tilt_x (the forward sway) per frame, std"))
         .param(ParamSpec::real("sway_tilt_y", d.kalman.process_sigma.y() / kDeg).unit("deg")
@@ -106,6 +120,13 @@ class GroundTrackerStage final : public plexus::Stage {
                    .unit("deg").at_least(1e-6).doc("a RANSAC plane's tilt noise, std"))
         .param(ParamSpec::real("measurement_height", d.kalman.measurement_sigma.z()).unit("m")
                    .at_least(1e-6).doc("a RANSAC plane's height noise, std"))
+        .param(ParamSpec::real("max_sigma_tilt", d.kalman.max_prediction_sigma.x() / kDeg)
+                   .unit("deg").at_least(1e-6)
+                   .doc("the predicted tilt's std stops growing here while no fit is accepted"))
+        .param(ParamSpec::real("max_sigma_height", d.kalman.max_prediction_sigma.z()).unit("m")
+                   .at_least(1e-6)
+                   .doc("the predicted height's std stops growing here while no fit is "
+                        "accepted: the gate stays under a vehicle floor 0.15 m up"))
         .param(ParamSpec::real("gate", d.kalman.gate).at_least(0)
                    .doc("largest Mahalanobis distance squared of an accepted innovation "
                         "(chi-square, 3 dof: 11.34 is 99 %)"))
@@ -130,6 +151,7 @@ class GroundTrackerStage final : public plexus::Stage {
     results.record("accepted", step.accepted ? 1.0 : 0.0);
     results.count("gated", step.gated);
     results.count("too_tilted", step.too_tilted);
+    results.record("outside_band_points", double(step.outside_band));
     results.count("acquired", step.acquired ? 1 : 0);
     results.count("reacquired", step.reacquired ? 1 : 0);
     if (!step.has_ground)

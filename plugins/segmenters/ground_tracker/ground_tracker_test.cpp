@@ -3,6 +3,7 @@
 // gated, re-acquisition after N frames, the walking sway tracked.
 //
 //   ninja -C build ground_tracker_test && ctest --test-dir build -R GroundTracker
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -28,6 +29,7 @@ TEST(GroundKalman, PredictAndUpdateMatchTheHandComputedNumbers) {
   GroundKalmanOptions o;
   o.process_sigma = {0.01, 0.02, 0.1};       // Q = diag(1e-4, 4e-4, 1e-2)
   o.measurement_sigma = {0.03, 0.04, 0.2};   // R = diag(9e-4, 1.6e-3, 4e-2)
+  o.max_prediction_sigma = {1.0, 1.0, 1.0};  // the cap out of reach here: the next test's
   GroundKalman kf(o);
   kf.reset({0.0, 0.0, 1.0});                 // P = R
   kf.predict();                              // P = diag(1e-3, 2e-3, 5e-2)
@@ -61,6 +63,18 @@ TEST(GroundKalman, GatesAHeightJumpAndKeepsItsState) {
   EXPECT_FALSE(kf.update({0.0, 0.0, 1.05}));
   EXPECT_DOUBLE_EQ(kf.state().z(), 1.2);
   EXPECT_TRUE(kf.update({0.0, 0.0, 1.19}));
+}
+
+TEST(GroundKalman, ThePredictionStopsWideningWithTheGroundOutOfView) {
+  // Ten seconds at 30 fps without a measurement (the robot standing before the vehicle floor):
+  // P's diagonal stops at max_prediction_sigma^2 and the vehicle floor 0.15 m up stays gated.
+  GroundKalman kf;
+  kf.reset({0.0, 0.0, 1.2});
+  for (int i = 0; i < 300; ++i) kf.predict();
+  EXPECT_NEAR(kf.covariance()(2, 2), 0.03 * 0.03, 1e-12);
+  EXPECT_NEAR(kf.covariance()(0, 0), 0.02625 * 0.02625, 1e-12);
+  EXPECT_GT(kf.mahalanobis2({0.0, 0.0, 1.05}), 11.34);
+  EXPECT_LT(kf.mahalanobis2({0.0, 0.0, 1.12}), 11.34);  // an 8 cm step still passes
 }
 
 TEST(GroundKalman, PlaneStatePointsTheNormalUp) {
@@ -147,9 +161,15 @@ plexus::Cloud vehicle_scene(double stamp) {
   return c;
 }
 
-TEST(GroundTracker, GatingKeepsTheGroundBesideAVehicleFloor) {
-  for (bool gating : {true, false}) {
-    StageHarness tracker("ground_tracker", gating ? "{}" : "{gate: 1e9}");
+TEST(GroundTracker, TheBandAndTheGateKeepTheGroundBesideAVehicleFloor) {
+  // The default: the vehicle floor 0.25 m up is outside track_band (0.1 m) of the prediction,
+  // never a candidate; without the band the gate rejects it; without both the tracker locks
+  // onto it (seed 002, V's failure).
+  enum Mode { band, gate_only, neither };
+  for (Mode mode : {band, gate_only, neither}) {
+    StageHarness tracker("ground_tracker", mode == band        ? "{}"
+                                           : mode == gate_only ? "{track_band: 0}"
+                                                               : "{track_band: 0, gate: 1e9}");
     for (int f = 0; f < 10; ++f) {
       tracker.set_input("cloud", ground_scene(1.2, f / 30.0));
       tracker.run();
@@ -160,23 +180,29 @@ TEST(GroundTracker, GatingKeepsTheGroundBesideAVehicleFloor) {
     }
     const auto ground = tracker.output<GroundPlane>("ground");
     const auto& counters = tracker.results().counters();
-    if (gating) {
-      EXPECT_NEAR(ground->height, 1.2, 0.005);
-      EXPECT_TRUE(ground->accepted);  // on the ground beyond the vehicle
-      EXPECT_EQ(counters.at("gated"), 30);
-      EXPECT_EQ(counters.at("reacquired"), 0);
-      // The vehicle floor is an obstacle: 41 x 54 points (0.03 m apart), 0.25 m up.
-      EXPECT_EQ(tracker.output<plexus::Cloud>("obstacles")->size(), 41u * 54u);
-    } else {
-      // Without the gate the tracker locks onto the vehicle floor (seed 002, V's failure).
+    if (mode == neither) {
       EXPECT_NEAR(ground->height, 0.95, 0.01);
       EXPECT_EQ(counters.at("gated"), 0);
+      continue;
+    }
+    EXPECT_NEAR(ground->height, 1.2, 0.005) << mode;
+    EXPECT_TRUE(ground->accepted) << mode;  // on the ground beyond the vehicle
+    EXPECT_EQ(counters.at("gated"), mode == gate_only ? 30 : 0);
+    EXPECT_EQ(counters.at("reacquired"), 0);
+    // The vehicle floor is an obstacle: 41 x 54 points (0.03 m apart), 0.25 m up.
+    EXPECT_EQ(tracker.output<plexus::Cloud>("obstacles")->size(), 41u * 54u);
+    if (mode == band) {  // ... and outside the band on each vehicle frame
+      const auto outside = series(tracker, "outside_band_points");
+      EXPECT_EQ(outside.back(), 41.0 * 54.0);
     }
   }
 }
 
 TEST(GroundTracker, ReacquiresAfterNFramesWithoutAnAcceptedFit) {
-  StageHarness tracker("ground_tracker", "{reacquire_after: 5}");
+  // A window wider than the 0.3 m step (the default 0.1 m refuses it: the next test).
+  // No track_band either: the step's plane reaches the gate.
+  StageHarness tracker("ground_tracker",
+                       "{reacquire_after: 5, reacquire_window: 0.5, track_band: 0}");
   for (int f = 0; f < 3; ++f) {
     tracker.set_input("cloud", ground_scene(1.2, f / 30.0));
     tracker.run();
@@ -194,6 +220,50 @@ TEST(GroundTracker, ReacquiresAfterNFramesWithoutAnAcceptedFit) {
   EXPECT_EQ(counters.at("acquired"), 1);
   EXPECT_EQ(counters.at("reacquired"), 1);
   EXPECT_EQ(counters.at("gated"), 5);
+}
+
+TEST(GroundTracker, ReacquisitionStaysWithinItsWindow) {
+  // The same 0.3 m step with the default reacquire_window (0.1 m): the tracker keeps its
+  // prediction, every frame a miss, the step's plane gated by the gate and by the window.
+  StageHarness tracker("ground_tracker", "{reacquire_after: 5, track_band: 0}");
+  for (int f = 0; f < 3; ++f) {
+    tracker.set_input("cloud", ground_scene(1.2, f / 30.0));
+    tracker.run();
+  }
+  for (int f = 3; f < 20; ++f) {
+    tracker.set_input("cloud", ground_scene(0.9, f / 30.0));
+    tracker.run();
+    EXPECT_NEAR(tracker.output<GroundPlane>("ground")->height, 1.2, 0.005) << "frame " << f;
+  }
+  const auto& counters = tracker.results().counters();
+  EXPECT_EQ(counters.at("reacquired"), 0);
+  EXPECT_GE(counters.at("gated"), 17);
+}
+
+TEST(GroundTracker, NoGroundInViewAfterAcquisitionIsACountedFrame) {
+  // Acquired, then 20 frames of only a wall 1.5 m ahead (the robot facing the vehicle's side
+  // up close): every frame a miss (accepted 0, the wall too_tilted), the prediction held and
+  // published, never re-acquired on the wall.
+  StageHarness tracker("ground_tracker", "{reacquire_after: 5}");
+  for (int f = 0; f < 3; ++f) {
+    tracker.set_input("cloud", ground_scene(1.2, f / 30.0));
+    tracker.run();
+  }
+  for (int f = 3; f < 23; ++f) {
+    plexus::Cloud wall = head_cloud(f / 30.0);
+    for (double y = -1.0; y <= 1.0; y += 0.03)
+      for (double z = -1.1; z <= 0.5; z += 0.03)
+        wall.points.push_back(pcl::PointXYZ(1.5f, float(y), float(z)));
+    tracker.set_input("cloud", wall);
+    tracker.run();
+    EXPECT_NEAR(tracker.output<GroundPlane>("ground")->height, 1.2, 0.005) << "frame " << f;
+    EXPECT_FALSE(tracker.output<GroundPlane>("ground")->accepted) << "frame " << f;
+  }
+  const auto accepted = series(tracker, "accepted");
+  EXPECT_EQ(std::count(accepted.begin(), accepted.end(), 0.0), 20);
+  const auto& counters = tracker.results().counters();
+  EXPECT_EQ(counters.at("reacquired"), 0);
+  EXPECT_GE(counters.at("too_tilted"), 16);  // the wall, on each re-acquisition attempt
 }
 
 TEST(GroundTracker, FollowsTheWalkingSway) {
