@@ -8,6 +8,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
+#include <utility>
 
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
@@ -134,6 +136,97 @@ RigidRansacResult ransac_rigid(const std::vector<Eigen::Vector3d>& from,
   return result;
 }
 
+namespace {
+
+// The covariance of a back-projected point p: σ_z = depth_noise·z² along its ray, z·σ_px/f across.
+Eigen::Matrix3d point_covariance(const Eigen::Vector3d& p, const PinholeIntrinsics& k,
+                                 const DepthNoiseModel& noise) {
+  const double z = p.z();
+  const Eigen::Vector3d ray = p.normalized();
+  const double along = noise.depth_noise * z * z;
+  const double across = z * noise.pixel_noise / (0.5 * (k.fx + k.fy));
+  return across * across * Eigen::Matrix3d::Identity() +
+         (along * along - across * across) * ray * ray.transpose();
+}
+
+}  // namespace
+
+RefinedFit refine_by_depth_noise(const std::vector<Eigen::Vector3d>& from,
+                                 const std::vector<Eigen::Vector3d>& to,
+                                 const PinholeIntrinsics& k, const Eigen::Isometry3d& start,
+                                 const std::vector<int>& use, int iterations, double chi2,
+                                 int min_inliers, const DepthNoiseModel& noise) {
+  using Matrix6 = Eigen::Matrix<double, 6, 6>;
+  RefinedFit fit;
+  const int n_all = int(std::min(from.size(), to.size()));
+  std::vector<Eigen::Matrix3d> to_cov(n_all), from_cov(n_all);
+  for (int i = 0; i < n_all; ++i) {
+    to_cov[i] = point_covariance(to[i], k, noise);
+    from_cov[i] = point_covariance(from[i], k, noise);
+  }
+  Eigen::Isometry3d T = start;
+  // information of pair i's residual under T: (R Σ_from Rᵀ + Σ_to)⁻¹
+  const auto information = [&](int i) {
+    const Eigen::Matrix3d R = T.linear();
+    return Eigen::Matrix3d((R * from_cov[i] * R.transpose() + to_cov[i]).inverse());
+  };
+  Matrix6 H;
+  Eigen::Matrix<double, 6, 1> g;
+  const auto normal_equations = [&](const std::vector<int>& set, double& sq) {
+    H.setZero();
+    g.setZero();
+    sq = 0;
+    for (int i : set) {
+      const Eigen::Vector3d q = T * from[i];
+      const Eigen::Vector3d r = q - to[i];
+      const Eigen::Matrix3d W = information(i);
+      Eigen::Matrix<double, 3, 6> J;
+      J << Eigen::Matrix3d::Identity(), -skew(q);
+      const double m2 = r.dot(W * r);
+      const double w = m2 <= 1.0 ? 1.0 : 1.0 / std::sqrt(m2);  // Huber at 1 σ
+      H += w * J.transpose() * W * J;
+      g += w * J.transpose() * W * r;
+      sq += w * m2;
+    }
+  };
+  double sq = 0;
+  for (int it = 0; it < iterations; ++it) {
+    normal_equations(use, sq);
+    const Eigen::LDLT<Matrix6> ldlt(H);
+    if (ldlt.info() != Eigen::Success) return fit;
+    const Eigen::Matrix<double, 6, 1> delta = -ldlt.solve(g);
+    if (!delta.allFinite()) return fit;
+    Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
+    step.translation() = delta.head<3>();
+    if (delta.tail<3>().norm() > 0)
+      step.linear() = Eigen::AngleAxisd(delta.tail<3>().norm(), delta.tail<3>().normalized())
+                          .toRotationMatrix();
+    T = step * T;
+    if (delta.norm() < 1e-10) break;
+  }
+  double sum_sq = 0;
+  for (int i = 0; i < n_all; ++i) {
+    const Eigen::Vector3d r = T * from[i] - to[i];
+    const double m2 = r.dot(information(i) * r);
+    if (!(m2 <= chi2)) continue;
+    fit.inliers.push_back(i);
+    sum_sq += m2;
+  }
+  const int n = int(fit.inliers.size());
+  if (n < std::max(3, min_inliers)) return fit;
+  normal_equations(fit.inliers, sq);
+  const double dof = std::max(1.0, 3.0 * n - 6.0);
+  // floor: a tenth of the model's noise, so a lucky fit is not taken for a perfect one
+  const double sigma2 = std::max(sq / dof, 0.01);
+  const Eigen::LDLT<Matrix6> ldlt(H);
+  fit.covariance = sigma2 * ldlt.solve(Matrix6::Identity());
+  fit.covariance = 0.5 * (fit.covariance + fit.covariance.transpose()).eval();
+  fit.rms_mahalanobis = std::sqrt(sum_sq / (3.0 * n));
+  fit.to_from_from = T;
+  fit.ok = fit.covariance.allFinite() && T.matrix().allFinite();
+  return fit;
+}
+
 Eigen::Matrix<double, 6, 6> adjoint(const Eigen::Isometry3d& T) {
   Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
   const Eigen::Matrix3d R = T.linear();
@@ -152,6 +245,11 @@ bool VisualOdometry::back_project(const cv::Mat& depth, const PinholeIntrinsics&
   if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) return false;
   const double z = depth.at<float>(v, u);
   if (!(z >= params_.min_depth && z <= params_.max_depth)) return false;
+  if (u < 1 || v < 1 || u >= depth.cols - 1 || v >= depth.rows - 1) return false;
+  const double jump = params_.depth_edge * z;
+  for (int dv = -1; dv <= 1; ++dv)
+    for (int du = -1; du <= 1; ++du)
+      if (!(std::abs(depth.at<float>(v + dv, u + du) - z) <= jump)) return false;
   p = Eigen::Vector3d((px.x - k.cx) * z / k.fx, (px.y - k.cy) * z / k.fy, z);
   return true;
 }
@@ -166,7 +264,11 @@ void VisualOdometry::refill(const cv::Mat& gray, VoFrame& f) {
   std::vector<cv::Point2f> corners;
   cv::goodFeaturesToTrack(gray, corners, wanted, params_.quality_level, params_.min_distance,
                           mask);
-  for (const cv::Point2f& c : corners) tracks_.push_back(Track{c, false, Eigen::Vector3d::Zero()});
+  for (const cv::Point2f& c : corners) {
+    Track t;
+    t.px = c;
+    tracks_.push_back(t);
+  }
   f.detected = int(corners.size());
 }
 
@@ -180,13 +282,23 @@ void VisualOdometry::make_keyframe(const cv::Mat& depth, const PinholeIntrinsics
 VoFrame VisualOdometry::process(const cv::Mat& gray, const cv::Mat& depth,
                                 const PinholeIntrinsics& k) {
   if (gray.type() != CV_8UC1 || depth.type() != CV_32FC1 || gray.size() != depth.size())
-    throw Error("visual odometry needs a CV_8UC1 image and a CV_32FC1 depth of the same size");
+    throw Error("visual odometry needs a CV_8UC1 image and a CV_32FC1 depth of the same size, "
+                "got an image of " + std::to_string(gray.cols) + "x" + std::to_string(gray.rows) +
+                " and a depth of " + std::to_string(depth.cols) + "x" +
+                std::to_string(depth.rows));
   VoFrame f;
   ++frame_;
+  // One pyramid per frame, kept for the next: LK forward and backward share it.
+  // The window covers the same field of view at any resolution: `window` px at 640 px wide.
+  const int half_window =
+      std::max(2, int(std::lround((params_.window * gray.cols / 640.0 - 1.0) / 2.0)));
+  const cv::Size win(2 * half_window + 1, 2 * half_window + 1);
+  std::vector<cv::Mat> pyramid;
+  cv::buildOpticalFlowPyramid(gray, pyramid, win, params_.pyramid_levels);
   if (previous_.empty()) {
     refill(gray, f);
     make_keyframe(depth, k);
-    previous_ = gray.clone();
+    previous_ = std::move(pyramid);
     f.odom_from_camera = pose_;
     f.tracks = int(tracks_.size());
     f.new_keyframe = true;
@@ -200,11 +312,10 @@ VoFrame VisualOdometry::process(const cv::Mat& gray, const cv::Mat& depth,
     for (const Track& t : tracks_) p0.push_back(t.px);
     std::vector<uchar> forward_ok, backward_ok;
     std::vector<float> error;
-    const cv::Size win(params_.window, params_.window);
     const cv::TermCriteria stop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
-    cv::calcOpticalFlowPyrLK(previous_, gray, p0, p1, forward_ok, error, win,
+    cv::calcOpticalFlowPyrLK(previous_, pyramid, p0, p1, forward_ok, error, win,
                              params_.pyramid_levels, stop);
-    cv::calcOpticalFlowPyrLK(gray, previous_, p1, back, backward_ok, error, win,
+    cv::calcOpticalFlowPyrLK(pyramid, previous_, p1, back, backward_ok, error, win,
                              params_.pyramid_levels, stop);
     std::vector<Track> kept;
     std::vector<cv::Point2f> from_px, to_px;
@@ -247,14 +358,27 @@ VoFrame VisualOdometry::process(const cv::Mat& gray, const cv::Mat& depth,
   rp.seed = params_.rigid.seed + frame_;
   const RigidRansacResult fit = ransac_rigid(current, key, rp);
   if (fit.ok) {
-    pose_ = key_pose_ * fit.to_from_from;
+    Eigen::Isometry3d key_from_current = fit.to_from_from;
+    Eigen::Matrix<double, 6, 6> relative_covariance = fit.covariance;
+    std::vector<int> inliers = fit.inliers;
+    if (params_.refine_iterations > 0) {
+      const RefinedFit refined = refine_by_depth_noise(
+          current, key, k, fit.to_from_from, fit.inliers, params_.refine_iterations, params_.chi2,
+          params_.rigid.min_inliers, params_.noise);
+      if (refined.ok) {
+        key_from_current = refined.to_from_from;
+        relative_covariance = refined.covariance;
+        inliers = refined.inliers;
+      }
+    }
+    pose_ = key_pose_ * key_from_current;
     const Eigen::Matrix<double, 6, 6> A = adjoint(key_pose_);
-    covariance_ = key_covariance_ + A * fit.covariance * A.transpose();
+    covariance_ = key_covariance_ + A * relative_covariance * A.transpose();
     std::vector<bool> inlier(current.size(), false);
-    for (int i : fit.inliers) inlier[i] = true;
+    for (int i : inliers) inlier[i] = true;
     for (std::size_t j = 0; j < which.size(); ++j)
       if (!inlier[j]) tracks_[which[j]].has_key = false;
-    f.inliers = int(fit.inliers.size());
+    f.inliers = int(inliers.size());
     f.rms = fit.rms;
   } else {
     f.failed = true;
@@ -270,7 +394,7 @@ VoFrame VisualOdometry::process(const cv::Mat& gray, const cv::Mat& depth,
     make_keyframe(depth, k);
     f.new_keyframe = true;
   }
-  previous_ = gray.clone();
+  previous_ = std::move(pyramid);
   f.odom_from_camera = pose_;
   f.covariance = covariance_;
   f.tracks = int(tracks_.size());

@@ -48,18 +48,53 @@ RigidRansacResult ransac_rigid(const std::vector<Eigen::Vector3d>& from,
                                const std::vector<Eigen::Vector3d>& to,
                                const RigidRansacParams& params);
 
+// The rigid fit after its refinement by the points' noise model.
+struct RefinedFit {
+  bool ok = false;
+  Eigen::Isometry3d to_from_from = Eigen::Isometry3d::Identity();
+  std::vector<int> inliers;    // pairs within the chi² bound
+  double rms_mahalanobis = 0;  // of the inliers, per coordinate (1 = as noisy as the model)
+  // sigma² (Σ wᵢ JᵢᵀWᵢJᵢ)⁻¹ over a left perturbation (translation, rotation vector) in the `to`
+  // frame, sigma² the inliers' weighted squared Mahalanobis residual per degree of freedom.
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+};
+
+// The rigid fit refined by Gauss-Newton on the pairs' 3-D residuals T·current − key, each
+// weighted by the inverse of its covariance: the two points' noise, along the viewing ray
+// depth_noise · z² (structured-light depth, seed 002 §IV's registered depth) and across it
+// z · pixel_noise / f; Huber-weighted beyond 1 σ. Gauss-Newton runs over the pairs `use` from
+// `start`; the inliers are then all pairs with Mahalanobis distance² ≤ chi2 (3 dof), and the fit
+// fails (ok false) with fewer than min_inliers of them.
+struct DepthNoiseModel {
+  double depth_noise = 0.003;  // σ_z / z², 1/m
+  double pixel_noise = 1.0;    // px, across the ray
+};
+RefinedFit refine_by_depth_noise(const std::vector<Eigen::Vector3d>& from,
+                                 const std::vector<Eigen::Vector3d>& to,
+                                 const PinholeIntrinsics& k, const Eigen::Isometry3d& start,
+                                 const std::vector<int>& use, int iterations, double chi2,
+                                 int min_inliers, const DepthNoiseModel& noise);
+
 struct VisualOdometryParams {
   int max_features = 300;          // tracks kept at most
   double quality_level = 0.01;     // goodFeaturesToTrack's, relative to the best corner
   double min_distance = 8.0;       // px between features
   int refill_below = 200;          // detect new features when fewer tracks than this remain
-  int window = 21;                 // LK window side, px
+  int window = 21;                 // LK window side, px at 640 px wide (scaled with the width)
   int pyramid_levels = 3;          // LK pyramid levels above the image
   double fb_threshold = 1.0;       // px, forward-backward error allowed
   double f_threshold = 1.0;        // px, fundamental-matrix RANSAC distance to the epipolar line
-  int keyframe_min_tracks = 60;    // a new keyframe when fewer viable tracks remain
+  int keyframe_min_tracks = 250;   // a new keyframe when fewer viable tracks remain
   double min_depth = 0.3;          // m, depth outside [min_depth, max_depth] is no return
   double max_depth = 6.0;          // m
+  // A feature's depth counts only when its 3 × 3 neighbours all have a return within
+  // depth_edge · z of its own: a feature on a depth discontinuity gets the wrong surface's point.
+  double depth_edge = 0.05;
+  // The RANSAC fit's refinement weighting each pair by its noise (refine_by_depth_noise): depth
+  // is poor along the ray (σ_z ∝ z²) and good across it, which 3-D distances treat alike.
+  int refine_iterations = 5;       // 0: the RANSAC refit as it is
+  double chi2 = 11.3;              // refined inlier bound on the Mahalanobis distance² (3 dof, 99 %)
+  DepthNoiseModel noise;
   RigidRansacParams rigid;
   Eigen::Isometry3d initial = Eigen::Isometry3d::Identity();  // odom_from_camera at start
 };
@@ -99,7 +134,7 @@ class VisualOdometry {
 
   VisualOdometryParams params_;
   std::vector<Track> tracks_;
-  cv::Mat previous_;
+  std::vector<cv::Mat> previous_;  // the previous frame's LK pyramid
   Eigen::Isometry3d pose_;           // odom_from_camera
   Eigen::Matrix<double, 6, 6> covariance_ = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Isometry3d key_pose_;       // odom_from_keyframe

@@ -6,11 +6,13 @@
 #include <cmath>
 #include <optional>
 #include <sstream>
+#include <string>
 #include <utility>
 
 #include <opencv2/imgproc.hpp>
 
 #include "no_movement.hpp"
+#include "plexus/camera_mount.hpp"
 #include "plexus/plexus.hpp"
 #include "plexus/plugin_export.hpp"
 #include "plexus/rgbd.hpp"
@@ -23,8 +25,28 @@ namespace {
 
 constexpr const char* kOdomFrame = "odom";
 
-VisualOdometryParams read_vo_params(const plexus::Params& p) {
-  VisualOdometryParams v;
+// The configuration: the odometry's parameters and where the camera sits on the body.
+struct VoConfig {
+  VisualOdometryParams vo;
+  bool mounted = false;
+  Eigen::Isometry3d body_from_camera = Eigen::Isometry3d::Identity();
+  std::string sensor_frame = "camera";
+};
+
+// Moves the class's covariance, over a left perturbation exp(δ) of the pose in odom axes about
+// odom's origin, to Pose's (x, y, z, and the rotation vector in odom axes about the pose's own
+// position): p' = R(δω) p + δt ≈ p + δt − [p]× δω, so J = [I, −[p]×; 0, I] at the output pose.
+Eigen::Matrix<double, 6, 6> pose_covariance(const Eigen::Matrix<double, 6, 6>& left,
+                                            const Eigen::Vector3d& position) {
+  Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Identity();
+  const Eigen::Vector3d& p = position;
+  J.topRightCorner<3, 3>() << 0, p.z(), -p.y(), -p.z(), 0, p.x(), p.y(), -p.x(), 0;
+  return J * left * J.transpose();
+}
+
+VoConfig read_vo_params(const plexus::Params& p) {
+  VoConfig config;
+  VisualOdometryParams& v = config.vo;
   v.max_features = int(p.integer("max_features"));
   v.quality_level = p.real("quality_level");
   v.min_distance = p.real("min_distance");
@@ -40,6 +62,11 @@ VisualOdometryParams read_vo_params(const plexus::Params& p) {
   v.rigid.inlier_threshold = p.real("inlier_threshold");
   v.rigid.min_inliers = int(p.integer("min_inliers"));
   v.rigid.seed = std::uint64_t(p.integer("seed"));
+  v.depth_edge = p.real("depth_edge");
+  v.refine_iterations = int(p.integer("refine_iterations"));
+  v.chi2 = p.real("inlier_chi2");
+  v.noise.depth_noise = p.real("depth_noise");
+  v.noise.pixel_noise = p.real("pixel_noise");
   if (v.refill_below > v.max_features)
     throw plexus::ParamError("refill_below", "must not exceed max_features");
   if (v.keyframe_min_tracks > v.max_features)
@@ -51,8 +78,22 @@ VisualOdometryParams read_vo_params(const plexus::Params& p) {
   const Eigen::Quaterniond rotation(q[6], q[3], q[4], q[5]);
   if (!(rotation.norm() > 1e-9))
     throw plexus::ParamError("initial_pose", "the quaternion (qx, qy, qz, qw) is zero");
-  v.initial = Eigen::Translation3d(q[0], q[1], q[2]) * rotation.normalized();
-  return v;
+  const Eigen::Isometry3d initial(Eigen::Translation3d(q[0], q[1], q[2]) * rotation.normalized());
+  if (p.has("mount")) {
+    const auto& m = p.numbers("mount");
+    for (double x : m)
+      if (!std::isfinite(x))
+        throw plexus::ParamError("mount", "holds a NaN or infinite value: give the camera's "
+                                          "x y z (m) roll pitch yaw (deg) on the body");
+    config.mounted = true;
+    config.body_from_camera = plexus::camera_mount({m[0], m[1], m[2]}, {m[3], m[4], m[5]});
+    config.sensor_frame = p.string("body_frame");
+    if (config.sensor_frame.empty())
+      throw plexus::ParamError("body_frame", "must name the body's frame");
+  }
+  // initial_pose is the body's pose with a mount, so the camera starts at odom_from_body · mount
+  v.initial = initial * config.body_from_camera;
+  return config;
 }
 
 class VisualOdometryStage final : public plexus::Stage {
@@ -67,7 +108,8 @@ class VisualOdometryStage final : public plexus::Stage {
              "fundamental-matrix fit, tracks kept as long as they last and refilled below "
              "`refill_below`; the features' 3-D points (depth back-projected with the "
              "intrinsics) are fitted rigidly to their keyframe's by RANSAC on 3 points "
-             "(Kabsch), refit on the inliers; a new keyframe when fewer than "
+             "(Kabsch), refit on the inliers, then refined by Gauss-Newton with each pair weighted "
+             "by its depth noise (sigma_z = depth_noise · z² along the ray); a new keyframe when fewer than "
              "`keyframe_min_tracks` viable tracks remain. A frame whose fit fails keeps the last "
              "pose and counts a failure; a new keyframe follows unless the fit lacked depth "
              "(then the next frame with depth recovers the motion from the same keyframe). The covariance is the keyframe's "
@@ -76,10 +118,11 @@ class VisualOdometryStage final : public plexus::Stage {
         .input<plexus::DepthImage>("depth", "the depth registered to the colour image: same size "
                                             "and intrinsics")
         .output<plexus::Pose>("pose", "the camera's pose in the odometry frame \"odom\" (the "
-                                      "start, or initial_pose); covariance over (x, y, z, and a "
+                                      "start, or initial_pose), sensor frame \"camera\"; with "
+                                      "`mount`, the body's (odom_from_camera · mount⁻¹), sensor "
+                                      "frame `body_frame`; covariance over (x, y, z, and a "
                                       "small rotation vector in odom axes)")
             .has(property::frame, kOdomFrame)
-            .has(property::sensor_frame, "camera")
         .param(ParamSpec::integer("max_features", d.max_features).range(10, 5000)
                    .doc("tracks kept at most"))
         .param(ParamSpec::real("quality_level", d.quality_level).range(1e-4, 1)
@@ -89,7 +132,8 @@ class VisualOdometryStage final : public plexus::Stage {
         .param(ParamSpec::integer("refill_below", d.refill_below).range(0, 5000)
                    .doc("new features are detected when fewer tracks than this remain"))
         .param(ParamSpec::integer("window", d.window).unit("px").range(5, 101)
-                   .doc("Lucas-Kanade window side (odd)"))
+                   .doc("Lucas-Kanade window side (odd) at 640 px image width; scaled with the width "
+                        "(11 px at 320) so that it covers the same field of view"))
         .param(ParamSpec::integer("pyramid_levels", d.pyramid_levels).range(0, 6)
                    .doc("Lucas-Kanade pyramid levels above the image"))
         .param(ParamSpec::real("fb_threshold", d.fb_threshold).unit("px").range(0.01, 20)
@@ -113,15 +157,34 @@ class VisualOdometryStage final : public plexus::Stage {
                    .doc("the rigid RANSAC sampler's seed (runs are deterministic)"))
         .param(ParamSpec::integer("failures_reported_after", 3).range(1, 1000)
                    .doc("this many failed frames in a row count one `failure_runs`"))
+        .param(ParamSpec::real("depth_edge", d.depth_edge).range(1e-3, 10)
+                   .doc("a feature's depth counts only when its 8 neighbours have a return within "
+                        "depth_edge · z of it (depth discontinuities give the wrong point)"))
+        .param(ParamSpec::integer("refine_iterations", d.refine_iterations).range(0, 100)
+                   .doc("Gauss-Newton iterations refining the RANSAC fit with each pair weighted "
+                        "by its depth noise (0: none)"))
+        .param(ParamSpec::real("inlier_chi2", d.chi2).range(0.1, 1000)
+                   .doc("refined inliers: largest Mahalanobis distance² of a pair (3 dof)"))
+        .param(ParamSpec::real("depth_noise", d.noise.depth_noise).unit("1/m").range(1e-5, 1)
+                   .doc("depth noise along the ray, sigma_z = depth_noise · z² (Kinect-like)"))
+        .param(ParamSpec::real("pixel_noise", d.noise.pixel_noise).unit("px").range(1e-3, 100)
+                   .doc("noise across the ray, z · pixel_noise / f"))
         .param(ParamSpec::numbers("initial_pose", {0, 0, 0, 0, 0, 0, 1}).size(7)
-                   .doc("odom from camera at the first frame: tx ty tz (m) qx qy qz qw, TUM's "
-                        "order"))
+                   .doc("odom from camera at the first frame (odom from body with `mount`): "
+                        "tx ty tz (m) qx qy qz qw, TUM's order"))
+        .param(ParamSpec::numbers("mount").size(6).range(-360.0, 360.0)
+                   .doc("the camera on the body: x y z (m) roll pitch yaw (deg), as "
+                        "merge_clouds' mount_i (plexus::camera_mount); the output is then the "
+                        "body's pose. Unset: the camera's"))
+        .param(ParamSpec::string("body_frame", "base")
+                   .doc("the output's sensor_frame_id with `mount`"))
         .check(plexus::check_by_throwing([](const plexus::Params& p) { read_vo_params(p); }))
         .build();
   }
 
   void configure(const plexus::Params& params) override {
-    vo_.emplace(read_vo_params(params));
+    config_ = read_vo_params(params);
+    vo_.emplace(config_.vo);
     report_after_ = int(params.integer("failures_reported_after"));
   }
 
@@ -156,15 +219,16 @@ class VisualOdometryStage final : public plexus::Stage {
     }
 
     plexus::Pose pose;
-    pose.world_from_sensor = f.odom_from_camera;
-    pose.covariance = f.covariance;
+    pose.world_from_sensor = f.odom_from_camera * config_.body_from_camera.inverse();
+    pose.covariance = pose_covariance(f.covariance, pose.world_from_sensor.translation());
     pose.frame_id = kOdomFrame;
-    pose.sensor_frame_id = "camera";
+    pose.sensor_frame_id = config_.sensor_frame;
     pose.stamp = color->stamp;
     ctx.output("pose", std::move(pose));
   }
 
  private:
+  VoConfig config_;
   std::optional<VisualOdometry> vo_;
   int report_after_ = 3;
   int run_ = 0;

@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "no_movement.hpp"
+#include "plexus/camera_mount.hpp"
 #include "plexus/testing/gtest.hpp"
 #include "plexus/types/images.hpp"
 #include "plexus/types/pose.hpp"
@@ -249,6 +250,87 @@ TEST(VisualOdometry, AFrameWithoutDepthKeepsTheLastPoseAndCountsAFailure) {
   EXPECT_EQ(std::get<double>(vo.results().summaries().at("longest_failure_run")), 3.0);
 }
 
+// seed 002's Hubo carries its cameras on the head: with `mount` the output is the body's pose,
+// odom_from_body = odom_from_camera · mount⁻¹, and initial_pose is the body's.
+TEST(VisualOdometry, WithAMountReportsTheBodysPoseAndMovesItsCovariance) {
+  const std::string mount = "[0.1, 0.05, 1.2, 2, 20, 5]";
+  const Eigen::Isometry3d body_from_camera = plexus::camera_mount({0.1, 0.05, 1.2}, {2, 20, 5});
+  // the body starts at (1, 2, 0) yawed 30°, then walks 2 cm forward and turns 0.5° per frame
+  const Eigen::Isometry3d initial_body(Eigen::Translation3d(1, 2, 0) *
+                                       Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ()));
+  const auto body = [&](int i) {
+    return Eigen::Isometry3d(initial_body * Eigen::Translation3d(0.02 * i, 0, 0) *
+                             Eigen::AngleAxisd(0.5 * M_PI / 180 * i, Eigen::Vector3d::UnitZ()));
+  };
+  // the room is placed so that the first camera pose is its origin
+  const Eigen::Isometry3d room_from_odom = (initial_body * body_from_camera).inverse();
+  const Eigen::Isometry3d initial_camera = initial_body * body_from_camera;
+  const auto pose_param = [](const Eigen::Isometry3d& T) {
+    const Eigen::Quaterniond q(T.linear());
+    std::ostringstream s;
+    s.precision(17);
+    s << "[" << T.translation().x() << ", " << T.translation().y() << ", " << T.translation().z()
+      << ", " << q.x() << ", " << q.y() << ", " << q.z() << ", " << q.w() << "]";
+    return s.str();
+  };
+  StageHarness mounted("visual_odometry",
+                       "{mount: " + mount + ", initial_pose: " + pose_param(initial_body) + "}");
+  StageHarness camera("visual_odometry", "{initial_pose: " + pose_param(initial_camera) + "}");
+  TexturedRoom room;
+  for (int i = 0; i < 12; ++i) {
+    ColorImage color;
+    DepthImage depth;
+    room.render(room_from_odom * body(i) * body_from_camera, kVga, 640, 480, color, depth);
+    for (StageHarness* h : {&mounted, &camera}) {
+      h->set_input("color", color);
+      h->set_input("depth", depth);
+      h->run();
+    }
+    const auto b = mounted.output<Pose>("pose");
+    const auto c = camera.output<Pose>("pose");
+    EXPECT_EQ(b->sensor_frame_id, "base");
+    EXPECT_EQ(c->sensor_frame_id, "camera");
+    const Eigen::Isometry3d error = body(i).inverse() * b->world_from_sensor;
+    EXPECT_LT(error.translation().norm(), 0.005) << i;
+    EXPECT_LT(angle_of(error.linear()), 0.2 * M_PI / 180) << i;
+    EXPECT_TRUE(b->world_from_sensor.isApprox(c->world_from_sensor * body_from_camera.inverse(),
+                                              1e-9));
+    if (i == 0) continue;
+    // p_body = p_camera − R_camera·m: a rotation δω of the camera moves the body by
+    // δω × (p_camera − p_body), so Σ_body = J Σ_camera Jᵀ, J = [I, [p_camera − p_body]×; 0, I]
+    const Eigen::Vector3d a = c->world_from_sensor.translation() - b->world_from_sensor.translation();
+    Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Identity();
+    J.topRightCorner<3, 3>() << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+    const Eigen::Matrix<double, 6, 6> expected = J * c->covariance * J.transpose();
+    EXPECT_TRUE(b->covariance.isApprox(expected, 1e-6)) << i;
+    const Eigen::Matrix3d body_rotation = b->covariance.bottomRightCorner<3, 3>();
+    const Eigen::Matrix3d camera_rotation = c->covariance.bottomRightCorner<3, 3>();
+    EXPECT_TRUE(body_rotation.isApprox(camera_rotation, 1e-9));
+    // over a 1.2 m lever arm the position's covariance does change (here it shrinks by a fifth:
+    // the camera's translation and rotation errors are correlated)
+    const double body_position = b->covariance.topLeftCorner<3, 3>().trace();
+    const double camera_position = c->covariance.topLeftCorner<3, 3>().trace();
+    EXPECT_GT(std::abs(body_position - camera_position), 0.05 * camera_position) << i;
+  }
+  EXPECT_NE(plexus::testing::params_error("visual_odometry", "{mount: [0, 0, 1]}"), "");
+  EXPECT_NE(plexus::testing::params_error("visual_odometry", "{mount: " + mount +
+                                                                 ", body_frame: ''}")
+                .find("body_frame"), std::string::npos);
+}
+
+TEST(VisualOdometry, TheClassNamesBothSizesOfAnImageAndADepthThatDiffer) {
+  VisualOdometry vo{VisualOdometryParams{}};
+  const cv::Mat gray(480, 640, CV_8UC1, cv::Scalar(0)), depth(240, 320, CV_32FC1, cv::Scalar(1));
+  try {
+    vo.process(gray, depth, kVga);
+    FAIL() << "no error";
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("640x480"), std::string::npos) << what;
+    EXPECT_NE(what.find("320x240"), std::string::npos) << what;
+  }
+}
+
 std::string run_error(const ColorImage& color, const DepthImage& depth) {
   StageHarness vo("visual_odometry");
   vo.set_input("color", color);
@@ -420,7 +502,7 @@ TEST(VisualOdometry, TumFr1RpyStaysCloseToTheGroundTruth) {
             << (vo.results().counters().count("failures") ? vo.results().counters().at("failures")
                                                           : 0)
             << ", inliers mean " << vo.results().series().at("inliers").mean() << "\n";
-  // measured: 0.025 m, 2.2 deg aligned; 0.008 m, 0.40 deg frame to frame
+  // measured: 0.014 m, 1.7 deg aligned; 0.0058 m, 0.29 deg frame to frame
   EXPECT_LT(rmse_t, 0.05);
   EXPECT_LT(rmse_r, 4.0);
   EXPECT_LT(rpe_t, 0.02);
