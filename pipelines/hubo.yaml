@@ -1,22 +1,26 @@
 pipeline: hubo
 doc: >
-  Seed 002's search phase for Hubo 2+ on the embedded hubo_ingress scene, standing still at
-  the start (no planner yet, no cmd_vel: the sway fades to nothing) 3.4 m before the vehicle's
-  passenger-side doorway, which the upper camera sees through the gap between seat and
-  dashboard. The two depth clouds are merged into the head frame (z up), the ground is tracked
-  by RANSAC, a Kalman filter and a gate (the vehicle floor 0.25 m up is gated, never locked
-  onto), the rectified obstacles are trimmed to the vehicle's known footprint and the doorway
-  stage finds the floor rectangle behind the doorway with the vehicle's axis known (the seed's
-  two free variables) and P_entry; docking gives the robot's error to P_entry in door
-  coordinates. The ground frame is the head's, levelled, on the ground under it: with the
-  robot standing at the start it is the scene's world frame, so the vehicle's pose from the
-  scene's parameters places the axis and the trimming box.
+  Seed 002's ingress for Hubo 2+ on the embedded hubo_ingress scene, in closed loop: search,
+  approach, docking. The two depth clouds are merged into the head frame, the ground is
+  tracked (RANSAC, a Kalman filter, a band around the prediction and a gate: never the
+  vehicle floor) and removed; visual odometry on the lower camera's colour and depth gives the
+  head's pose in the world (the ground at the robot's start), whose planar part places the
+  rectified obstacles in the world. The vehicle is found by template matching on the obstacle
+  heightmap, its points feed the doorway search (the floor rectangle between seat and
+  dashboard, the vehicle's axis from the detection) whose P_entry the mission averages while
+  standing; the obstacles build an occupancy grid and costmap, on which the heading-lattice A*
+  plans straight segments and turns in place to P_entry; the mission walks them with modal
+  directives, then passes on the docking planner's 2.5 cm steps until the target zone
+  (0.1 m x 0.1 m x 5 deg), each directive after visual odometry reports no movement. The run
+  ends the tick after the mission is done, or after `duration` with the failure stated in
+  mission's `outcome`. hubo_ingress's in_zone, dx, dy, dtheta_deg are the truth.
 clock: hubo
-on_error: skip_frame   # before the ground is acquired, and a frame without a floor, give nothing
+on_error: skip_frame   # before the ground is acquired, and a frame without a vehicle or floor
 stages:
   hubo:
     use: hubo_ingress
-    params: { seed: 1 }
+    inputs: { command: mission.command@previous, goal: mission.goal@previous }
+    params: { seed: 1, duration: 90 }
 
   merge:
     use: merge_clouds
@@ -29,22 +33,76 @@ stages:
     inputs: { cloud: merge.cloud }
     params: { range: 3.0, ground_threshold: 0.05, reacquire_after: 15 }
 
+  vo:
+    use: visual_odometry
+    inputs: { color: hubo.color_1, depth: hubo.depth_1 }
+    # The lower camera sees the textured ground near the feet (drift 0.2-0.4 % of the distance
+    # walked against 1-1.6 % for the upper one); the output is the head's pose, the head at the
+    # start 1.2 m above the world's origin.
+    params: { mount: [0, 0, -0.03, 0, 52.5, 0], body_frame: head, frame: world,
+              initial_pose: [0, 0, 1.2, 0, 0, 0, 1] }
+
+  still:
+    use: no_movement
+    inputs: { pose: vo.pose }
+    params: { frames: 8, translation: 0.005, rotation: 0.005 }
+
+  robot:
+    use: planar_pose
+    inputs: { pose: vo.pose }
+    params: { sensor_frame: ground }   # ground_tracker's ground frame: the head levelled
+
+  obstacles:
+    use: to_world
+    inputs: { cloud: ground.obstacles, pose: robot.pose }
+
+  ground_world:
+    use: to_world
+    inputs: { cloud: ground.cloud, pose: robot.pose }
+
   vehicle:
-    use: crop_box
-    inputs: { cloud: ground.obstacles }
-    # The vehicle's 2.4 x 1.2 m body at (4, 0, -90 deg) and a 0.2 m margin: world x 3.2..4.8,
-    # y -1.4..1.4, below the roof.
-    params: { min: [3.2, -1.4, 0.0], max: [4.8, 1.4, 1.8] }
+    use: vehicle_detector
+    inputs: { cloud: obstacles.cloud, ground_cloud: ground_world.cloud, robot: robot.pose }
+    # The vehicle does not move: the median of the last 30 detections whose near side was
+    # refined (a fraction of a degree from afar; at P_entry only the doorway is in view and the
+    # template alone can be degrees off), also on frames that do not see it.
+    params: { hold: 30 }
 
   doorway:
     use: doorway
-    inputs: { cloud: vehicle.cloud, robot: ground.rectification }
-    # The seed's two free variables: the centreline through the vehicle's centre (4, 0) at
-    # -90 deg; the floor's offset along it and its length (doorway's min_fill stops it at the
-    # seat and dashboard faces, no length bound needed).
-    params: { mode: axis_known, axis: [4.0, 0.0, -90.0], vehicle_width: 1.2,
-              along_range: [-1.2, 1.2], standoff: 0.25 }
+    inputs: { cloud: vehicle.vehicle_cloud, robot: robot.pose, vehicle: vehicle.vehicle }
+    # The seed's two free variables along the detected vehicle's axis: the floor's offset and
+    # length (min_fill stops it at the seat and dashboard faces).
+    params: { mode: axis_known, vehicle_width: 1.2, along_range: [-1.2, 1.2], standoff: 0.25 }
+
+  map:
+    use: occupancy_grid
+    inputs: { cloud: obstacles.cloud, pose: robot.pose }
+    # 7 x 6 m around the start and the vehicle; Hubo's radius 0.2 m is the inscribed radius,
+    # so P_entry 0.25 m before the vehicle's side stays passable.
+    params: { resolution: 0.05, origin_x: -1.0, origin_y: -3.0, width: 140, height: 120,
+              max_height: 1.4, inscribed_radius: 0.2, inflation_radius: 0.45 }
+
+  mission:
+    use: ingress_mission
+    inputs: { pose: robot.pose, still: still.no_movement, entry: doorway.entry,
+              subgoals: approach.subgoals@previous, dock: dock.command, dock_state: dock.state }
+
+  approach:
+    use: astar_grid
+    inputs: { grid: map.grid, goal: mission.goal, start: robot.pose }
+    params: { motion_model: heading_lattice, turn_cost: 0.3, cost_weight: 1.0 }
 
   dock:
     use: docking
-    inputs: { pose: ground.rectification, entry: doorway.entry }
+    inputs: { pose: robot.pose, entry: doorway.entry }
+    # Aims at a zone tighter than seed 002's 0.1 m x 0.1 m x 5 deg (hubo_ingress's in_zone, the
+    # truth): the measured error is the doorway's and the odometry's, a few cm and a degree.
+    params: { zone_x: 0.03, zone_y: 0.03, zone_theta_deg: 1.5 }
+
+  picture:
+    use: heightmap_png
+    inputs: { cloud: obstacles.cloud, floor: doorway.floor, impingements: doorway.impingements,
+              entry: mission.goal, path: approach.path, subgoals: approach.subgoals,
+              robot: robot.pose, grid: map.grid }
+    params: { every: 30, region: [-1.0, -3.0, 6.0, 3.0] }

@@ -274,6 +274,14 @@ FloorRectangle find_doorway(const Cloud& cloud, const DoorwayOptions& o,
   const Cells cells = occupancy(slice, inlier, o.cell, o.closing);
   r.fill = cells.fill;
   const Rect best = search(cells, o, rng, r.score);
+  // A slice with no floor in view still has horizontal patches (the tops of the rear deck's
+  // and seat's side faces' noise, a box): their best rectangle is mostly outliers and scores
+  // low, where a seen floor scores 0.3-0.9.
+  if (r.score < o.min_score) {
+    r.why = "no floor: the best rectangle scores " + std::to_string(r.score) +
+            ", below min_score " + std::to_string(o.min_score);
+    return r;
+  }
   r.found = true;
   r.cx = best.cx;
   r.cy = best.cy;

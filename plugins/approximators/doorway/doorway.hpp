@@ -48,6 +48,7 @@ struct DoorwayOptions {
   double plane_distance = 0.02;               // RANSAC inlier distance, m
   int ransac_iterations = 300;
   std::size_t min_inliers = 50;
+  double min_score = 0.2;                     // a best rectangle scoring less is no floor
   double cell = 0.02;                         // occupancy cell of N_in / N_out / A, m
   double min_fill = 0.25;                      // R grows while its cells are floor this often,
                                               // relative to the floor's seen density

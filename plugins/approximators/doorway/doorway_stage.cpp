@@ -41,6 +41,7 @@ DoorwayOptions read_doorway(const plexus::Params& p) {
   o.plane_distance = p.real("plane_distance");
   o.ransac_iterations = int(p.integer("ransac_iterations"));
   o.min_inliers = std::size_t(p.integer("min_inliers"));
+  o.min_score = p.real("min_score");
   o.cell = p.real("cell");
   o.min_fill = p.real("min_fill");
   o.closing = int(p.integer("closing"));
@@ -118,6 +119,10 @@ class Doorway final : public plexus::Stage {
                    .doc("RANSAC hypotheses"))
         .param(ParamSpec::integer("min_inliers", 50).range(3, 10000000)
                    .doc("fewer plane inliers: no floor"))
+        .param(ParamSpec::real("min_score", 0.2).range(-1e9, 1.0)
+                   .doc("a best rectangle whose P(R) is below this is no floor (counted "
+                        "no_floor): on hubo_ingress's walk (seed 1) a seen floor scores "
+                        "0.09-0.94 (median 0.70), rectangles on floorless slices at most 0.15"))
         .param(ParamSpec::real("cell", 0.02).unit("m").range(0.002, 0.5)
                    .doc("cell of the counts N_in, N_out and of A: about the point spacing"))
         .param(ParamSpec::real("min_fill", 0.25).range(0.0, 1.0)

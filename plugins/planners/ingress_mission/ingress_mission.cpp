@@ -77,7 +77,7 @@ bool IngressMission::settled(const MissionStep& in) {
 // Seed 002 §IV: the walking controller "cannot turn while walking": face the next subgoal
 // (turn in place), then walk straight to it. A subgoal is reached when within
 // reach_tolerance or passed along its segment (an open-loop walk lands a few percent long
-// or short); the last one is P_entry, reached within approach_tolerance.
+// or short); the last one is the approach goal, reached within approach_tolerance.
 std::optional<ModalCommand> IngressMission::approach_directive(const PlanarPose& robot) {
   while (next_ < targets_.size()) {
     const PlanarPose& t = targets_[next_];
@@ -181,8 +181,11 @@ MissionDecision IngressMission::step(const MissionStep& in) {
   }
 
   if (entry_) {
+    // P_entry sits a stand-off from the vehicle, inside the costmap's inflation: the approach
+    // walks to a point approach_offset before it, docking's short steps do the rest (§V).
     Goal g;
-    g.pose = *entry_;
+    g.pose = {entry_->x - config_.approach_offset * std::cos(entry_->yaw),
+              entry_->y - config_.approach_offset * std::sin(entry_->yaw), entry_->yaw};
     g.tolerance = config_.approach_tolerance;
     g.all_reached = phase_ == IngressPhase::done;
     g.stamp = in.stamp;

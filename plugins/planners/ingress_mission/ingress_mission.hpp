@@ -31,7 +31,8 @@ struct IngressMissionConfig {
   double search_timeout = 15.0;    // s without an agreed P_entry: failed
   double reach_tolerance = 0.08;   // m: a subgoal this close (or passed) is reached
   double turn_tolerance = 0.0523598775598299;  // rad (3°): a larger heading error is turned
-  double approach_tolerance = 0.15;  // m from P_entry: the approach ends, docking begins
+  double approach_tolerance = 0.15;  // m from the approach goal: docking begins
+  double approach_offset = 0.10;   // m: the approach goal is P_entry moved back this far
   double settle_timeout = 1.5;     // s: a directive that showed no movement is over by then
   int max_approach_directives = 80;
   double docking_timeout = 60.0;   // s in docking without reaching the zone: failed
@@ -51,7 +52,8 @@ struct MissionStep {
 
 struct MissionDecision {
   std::optional<ModalCommand> command;  // a new directive on this tick, else none
-  std::optional<Goal> goal;             // P_entry once chosen (all_reached when done)
+  std::optional<Goal> goal;             // the approach goal once P_entry is chosen (all_reached
+                                        // when done)
 };
 
 class IngressMission {

@@ -35,6 +35,7 @@ IngressMissionConfig read_config(const Params& p) {
   c.reach_tolerance = p.real("reach_tolerance");
   c.turn_tolerance = p.real("turn_tolerance") * kDeg;
   c.approach_tolerance = p.real("approach_tolerance");
+  c.approach_offset = p.real("approach_offset");
   c.settle_timeout = p.real("settle_timeout");
   c.max_approach_directives = static_cast<int>(p.integer("max_approach_directives"));
   c.docking_timeout = p.real("docking_timeout");
@@ -60,7 +61,8 @@ class IngressMissionStage final : public Stage {
              "search_spread of their median, that median is the goal. approach (§IV): walk the "
              "planner's subgoals by turning in place to face the next one (beyond "
              "turn_tolerance) and walking straight to it; a subgoal within reach_tolerance or "
-             "passed is reached, P_entry within approach_tolerance, then turn to its heading. "
+             "passed is reached, the goal (P_entry moved back by approach_offset) within "
+             "approach_tolerance, then turn to P_entry's heading. "
              "docking (§V): pass on the docking planner's shortened steps until its measured "
              "error is in the target zone: done. Each directive waits until visual odometry "
              "reports no movement (§V), after movement was seen or settle_timeout. failed, "
@@ -78,7 +80,8 @@ class IngressMissionStage final : public Stage {
         .optional_input<DockingState>("dock_state", "the docking planner's measured error")
         .output<ModalCommand>("command", "a new directive when one is decided (none while one "
                                          "runs); stop once done or failed")
-        .output<Goal>("goal", "P_entry once chosen, for the approach planner and the walking "
+        .output<Goal>("goal", "the approach goal once P_entry is chosen (P_entry moved back by "
+                              "approach_offset), for the approach planner and the walking "
                               "simulator; all_reached once done")
             .has_like(property::frame, "pose")
         .param(ParamSpec::integer("search_frames", 10).range(1, 1000)
@@ -94,6 +97,10 @@ class IngressMissionStage final : public Stage {
                    .doc("a heading error above this is turned in place before walking"))
         .param(ParamSpec::real("approach_tolerance", 0.15).unit("m").range(0.001, 10.0)
                    .doc("within this of P_entry the approach ends: docking corrects the rest"))
+        .param(ParamSpec::real("approach_offset", 0.10).unit("m").range(0.0, 2.0)
+                   .doc("the approach goal is P_entry moved back this far along its heading: "
+                        "P_entry lies a stand-off from the vehicle, where the costmap's "
+                        "inflation can block it; docking steps the rest"))
         .param(ParamSpec::real("settle_timeout", 1.5).unit("s").range(0.0, 100.0)
                    .doc("a directive that showed no movement counts as over after this"))
         .param(ParamSpec::integer("max_approach_directives", 80).range(1, 100000)

@@ -77,9 +77,14 @@ TEST(IngressMission, SearchTakesTheMedianOfAgreeingSightings) {
     } else {
       ASSERT_EQ(m.phase(), IngressPhase::approach);
       ASSERT_TRUE(d.goal);
-      EXPECT_DOUBLE_EQ(d.goal->pose.x, 3.14);
-      EXPECT_DOUBLE_EQ(d.goal->pose.y, -0.2);
-      EXPECT_NEAR(d.goal->pose.yaw, 0.02, 1e-3);
+      ASSERT_TRUE(m.entry());
+      EXPECT_DOUBLE_EQ(m.entry()->x, 3.14);
+      EXPECT_DOUBLE_EQ(m.entry()->y, -0.2);
+      EXPECT_NEAR(m.entry()->yaw, 0.02, 1e-3);
+      // The approach goal: P_entry moved back approach_offset along its heading.
+      EXPECT_NEAR(d.goal->pose.x, 3.14 - c.approach_offset * std::cos(m.entry()->yaw), 1e-12);
+      EXPECT_NEAR(d.goal->pose.y, -0.2 - c.approach_offset * std::sin(m.entry()->yaw), 1e-12);
+      EXPECT_DOUBLE_EQ(d.goal->pose.yaw, m.entry()->yaw);
       EXPECT_FALSE(d.goal->all_reached);
     }
   }

@@ -16,6 +16,8 @@ namespace plexus::segmenters {
 namespace {
 
 constexpr double kPi = 3.141592653589793;
+// m: a box this close to the footprint's side is flush with it (its face is the body's side).
+constexpr double kFlush = 0.01;
 
 double wrap(double a) { return std::remainder(a, 2.0 * kPi); }
 
@@ -81,6 +83,149 @@ Candidate refine(const VehicleTemplate& t, const ScoreCells& map, const Candidat
 
 Candidate flipped(const Candidate& c) { return {c.score, c.x, c.y, wrap(c.yaw + kPi)}; }
 
+// A point of the near side's faces in the template's side frame: a along the vehicle axis from
+// the centre, s outward along the side's normal, w its weight (inverse depth-noise variance).
+struct FacePoint {
+  double a, s, w;
+};
+
+// The line s = s0 + slope * a through the face points, robust: iteratively reweighted least
+// squares with Huber's weights on the noise-normalised residuals (the scale from their median
+// absolute deviation), from a start at the median offset. The band has already cut the far
+// outliers (clutter, the ends' faces); Huber discounts what is left (the seat's side, inset
+// 2 cm, top points that slipped through).
+void fit_side_line(const std::vector<FacePoint>& face, double& s0, double& slope) {
+  std::vector<double> offsets(face.size());
+  for (std::size_t i = 0; i < face.size(); ++i) offsets[i] = face[i].s;
+  std::nth_element(offsets.begin(), offsets.begin() + offsets.size() / 2, offsets.end());
+  s0 = offsets[offsets.size() / 2];
+  slope = 0.0;
+  std::vector<double> normalised(face.size());
+  for (int iteration = 0; iteration < 8; ++iteration) {
+    for (std::size_t i = 0; i < face.size(); ++i)
+      normalised[i] = std::abs(face[i].s - s0 - slope * face[i].a) * std::sqrt(face[i].w);
+    std::vector<double> sorted = normalised;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double scale = std::max(1e-9, 1.4826 * sorted[sorted.size() / 2]);
+    const double huber = 1.345 * scale;
+    double sw = 0, sa = 0, ss = 0, saa = 0, sas = 0;
+    for (std::size_t i = 0; i < face.size(); ++i) {
+      const FacePoint& f = face[i];
+      const double w = f.w * (normalised[i] <= huber ? 1.0 : huber / normalised[i]);
+      sw += w, sa += w * f.a, ss += w * f.s, saa += w * f.a * f.a, sas += w * f.a * f.s;
+    }
+    const double det = sw * saa - sa * sa;
+    if (!(det > 1e-12 * sw * sw)) return;
+    slope = (sw * sas - sa * ss) / det;
+    s0 = (ss - slope * sa) / sw;
+  }
+}
+
+// seed 002, §III registers the view to the vehicle before the doorway search, and the doorway
+// takes the vehicle's axis from here: the template, on 5 cm cells, leaves its yaw a degree or
+// two off and its side a few cm toward the robot (noisy face points fill cells just outside
+// the true edge). The long side facing the viewpoint is a vertical face over the whole body
+// (the chassis up to the floor, the hood's, dashboard's and rear deck's sides): a line through
+// its points gives the yaw and the side's offset; the template keeps the front/back decision
+// and the position along the axis.
+void refine_near_side(const pcl::PointCloud<pcl::PointXYZ>& points, const Heightmap& fine,
+                      const Eigen::Vector2d& viewpoint, const VehicleDetectorOptions& o,
+                      VehicleDetection& d) {
+  const Eigen::Vector2d centre(d.x, d.y), axis(std::cos(d.yaw), std::sin(d.yaw));
+  const Eigen::Vector2d lateral(-axis.y(), axis.x());
+  const bool left = lateral.dot(viewpoint - centre) >= 0;  // the near side is +y_v
+  const Eigen::Vector2d normal = left ? lateral : -lateral;
+  const double half_width = 0.5 * o.width, reach = 0.5 * o.length - o.side_band;
+  // Where the near side is one vertical face: along the boxes flush with it (a box of a
+  // heightmap model is solid from the ground to its top), their ends cut by the band (the
+  // faces across the side there — dashboard's back, rear deck's front — would smear the line
+  // inward), up to their top less the clearance (the top surface's noisy points). Between
+  // them (hubo_ingress's doorway) the seat's side is 2 cm inside the body's and was seen to
+  // turn the line by 0.4°.
+  struct Span {
+    double a0, a1, top;
+  };
+  std::vector<Span> spans;
+  for (const TemplateBox& b : o.boxes) {
+    const bool flush = left ? b.y1 >= half_width - kFlush : b.y0 <= -half_width + kFlush;
+    const double a0 = std::max(-reach, b.x0 + o.side_band), a1 = std::min(reach, b.x1 - o.side_band);
+    if (flush && b.top <= o.max_height && a1 > a0)
+      spans.push_back({a0, a1, b.top - o.side_top_clearance});
+  }
+  // Below the lowest top just inside the side (hubo_ingress's floor, 0.15-0.40 m, seed 002
+  // §III) the chassis is one face over the whole length: the only face in view at P_entry,
+  // where the cameras see the doorway's 0.6 m and not the hood's or the rear deck's sides.
+  // The lowest top: the 5th percentile of the cells' tops 0.5-1.5 band inside the side.
+  std::vector<float> inside;
+  for (int r = 0; r < fine.rows; ++r)
+    for (int c = 0; c < fine.cols; ++c) {
+      if (!fine.occupied(c, r)) continue;
+      const Eigen::Vector2d q =
+          Eigen::Vector2d(fine.x0 + (c + 0.5) * fine.cell, fine.y0 + (r + 0.5) * fine.cell) -
+          centre;
+      const double depth = half_width - normal.dot(q);
+      if (std::abs(axis.dot(q)) <= reach && depth >= 0.5 * o.side_band &&
+          depth <= 1.5 * o.side_band)
+        inside.push_back(fine.at(c, r));
+    }
+  double chassis_top = -1.0;
+  if (!inside.empty()) {
+    std::nth_element(inside.begin(), inside.begin() + inside.size() / 20, inside.end());
+    chassis_top = inside[inside.size() / 20] - o.side_top_clearance;
+  }
+  const float low = float(o.side_min_height);
+  double s0 = half_width, slope = 0.0;
+  std::vector<FacePoint> face;
+  // Twice: the points near the matched side, then near the first line (a yaw error of 5°
+  // moves the side's ends by 10 cm, the whole band).
+  for (int round = 0; round < 2; ++round) {
+    face.clear();
+    double a_min = reach, a_max = -reach;
+    for (const auto& p : points.points) {
+      if (!(p.z >= low) || !std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+      const Eigen::Vector2d q = Eigen::Vector2d(p.x, p.y) - centre;
+      const double a = axis.dot(q), s = normal.dot(q);
+      if (std::abs(s - s0 - slope * a) > o.side_band) continue;
+      bool on_face = p.z <= chassis_top;
+      for (const Span& f : spans) on_face = on_face || (a >= f.a0 && a <= f.a1 && p.z <= f.top);
+      if (!on_face) continue;
+      // Depth noise grows with the square of the range: weight 1 / range^4 (from 0.5 m).
+      const double range = std::max(0.5, (Eigen::Vector2d(p.x, p.y) - viewpoint).norm());
+      face.push_back({a, s, 1.0 / (range * range * range * range)});
+      a_min = std::min(a_min, a), a_max = std::max(a_max, a);
+    }
+    d.side_points = face.size();
+    if (int(face.size()) < o.side_min_points) {
+      d.side_why = std::to_string(face.size()) + " face points on the near side, fewer than "
+                   "side_min_points " + std::to_string(o.side_min_points);
+      return;
+    }
+    if (a_max - a_min < o.side_min_span) {
+      d.side_why = "the near side's face points span " + std::to_string(a_max - a_min) +
+                   " m along the axis, less than side_min_span";
+      return;
+    }
+    fit_side_line(face, s0, slope);
+  }
+  const double turn = std::atan(slope);
+  if (!(std::abs(turn) <= o.side_max_turn) || !(std::abs(s0 - half_width) <= o.side_band)) {
+    d.side_why = "the near side's line is off the template by " + std::to_string(turn * 180 / kPi) +
+                 " deg, " + std::to_string(s0 - half_width) + " m";
+    return;
+  }
+  // The side's line through (a, s0 + slope a); the new axis along it (the template's sense,
+  // so front and back stay the template's), the centre half a width inside it at a = 0.
+  const Eigen::Vector2d new_axis = (axis + slope * normal).normalized();
+  const Eigen::Vector2d new_normal =
+      normal.dot(Eigen::Vector2d(-new_axis.y(), new_axis.x())) >= 0
+          ? Eigen::Vector2d(-new_axis.y(), new_axis.x())
+          : Eigen::Vector2d(new_axis.y(), -new_axis.x());
+  const Eigen::Vector2d new_centre = centre + s0 * normal - half_width * new_normal;
+  d.x = new_centre.x(), d.y = new_centre.y();
+  d.yaw = std::atan2(new_axis.y(), new_axis.x());
+  d.side_refined = true;
+}
+
 }  // namespace
 
 std::vector<TemplateBox> default_template_boxes() {
@@ -118,6 +263,16 @@ void validate(const VehicleDetectorOptions& o) {
   if (!(o.coarse_yaw_step > 0 && o.coarse_yaw_step <= kPi / 4))
     throw plexus::ParamError("coarse_yaw_step", "must be in (0, 45] degrees");
   if (o.coarse_peaks < 1) throw plexus::ParamError("coarse_peaks", "must be at least 1");
+  if (!(o.side_band > 0 && o.side_band < 0.5 * o.width))
+    throw plexus::ParamError("side_band", "must be in (0, half the footprint's width) m");
+  if (!(o.side_min_height >= 0)) throw plexus::ParamError("side_min_height", "must not be negative");
+  if (!(o.side_top_clearance >= 0))
+    throw plexus::ParamError("side_top_clearance", "must not be negative");
+  if (o.side_min_points < 3) throw plexus::ParamError("side_min_points", "must be at least 3");
+  if (!(o.side_min_span > 0 && o.side_min_span < o.length))
+    throw plexus::ParamError("side_min_span", "must be in (0, the footprint's length) m");
+  if (!(o.side_max_turn > 0 && o.side_max_turn <= kPi / 4))
+    throw plexus::ParamError("side_max_turn", "must be in (0, 45] degrees");
   bool any_box = false;
   for (const TemplateBox& b : o.boxes) any_box = any_box || b.top <= o.max_height;
   if (!any_box)
@@ -329,7 +484,8 @@ double VehicleTemplate::score(const ScoreCells& map, const Turned& t, double x, 
 
 VehicleDetection detect_vehicle(const pcl::PointCloud<pcl::PointXYZ>& points,
                                 const VehicleDetectorOptions& o,
-                                const pcl::PointCloud<pcl::PointXYZ>* ground) {
+                                const pcl::PointCloud<pcl::PointXYZ>* ground,
+                                const Eigen::Vector2d* viewpoint) {
   VehicleDetection d;
   if (points.empty()) {
     d.why = "empty cloud";
@@ -427,12 +583,16 @@ VehicleDetection detect_vehicle(const pcl::PointCloud<pcl::PointXYZ>& points,
                    t2.scored() * t2.samples();
   d.score = best.score;
   d.flip_score = std::isfinite(flip.score) ? flip.score : 0.0;
-  d.x = best.x, d.y = best.y, d.yaw = best.yaw;
-  d.world_from_vehicle = planar_pose(best.x, best.y, best.yaw);
+  d.x = d.template_x = best.x, d.y = d.template_y = best.y, d.yaw = d.template_yaw = best.yaw;
   d.found = best.score >= o.min_score;
   if (!d.found)
     d.why = "no vehicle: the best pose scores " + std::to_string(best.score) +
             ", below min_score " + std::to_string(o.min_score);
+  else if (o.refine_side)
+    refine_near_side(points, fine, viewpoint ? *viewpoint : Eigen::Vector2d::Zero(), o, d);
+  else
+    d.side_why = "refine_side is off";
+  d.world_from_vehicle = planar_pose(d.x, d.y, d.yaw);
   return d;
 }
 
@@ -451,6 +611,29 @@ std::vector<bool> vehicle_mask(const pcl::PointCloud<pcl::PointXYZ>& points,
     in[i] = std::abs(q.x()) <= hl && std::abs(q.y()) <= hw;
   }
   return in;
+}
+
+void VehicleHold::add(const VehicleDetection& d) {
+  if (!d.found) return;
+  std::vector<Eigen::Vector3d>& into = d.side_refined ? refined_ : found_;
+  into.emplace_back(d.x, d.y, d.yaw);
+  if (static_cast<int>(into.size()) > window_) into.erase(into.begin());
+}
+
+Eigen::Vector3d VehicleHold::pose() const {
+  const std::vector<Eigen::Vector3d>& from = refined_.empty() ? found_ : refined_;
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  std::vector<double> x, y, c, s;
+  for (const Eigen::Vector3d& p : from) {
+    x.push_back(p.x());
+    y.push_back(p.y());
+    c.push_back(std::cos(p.z()));
+    s.push_back(std::sin(p.z()));
+  }
+  return {median(x), median(y), std::atan2(median(s), median(c))};
 }
 
 }  // namespace plexus::segmenters

@@ -52,6 +52,15 @@ struct VehicleDetectorOptions {
   double coarse_yaw_step = 0.17453292519943295;  // rad (10°)
   Eigen::Vector4d region = Eigen::Vector4d(-100, -100, 100, 100);  // centre xmin ymin xmax ymax
   double yaw_min = -3.141592653589793, yaw_max = 3.141592653589793;  // rad, the yaw's bounds
+  // The near-side refinement (README "Per frame" 5): a robust line through the points of the
+  // footprint's long side facing the viewpoint, on its vertical faces.
+  bool refine_side = true;
+  double side_band = 0.1;           // m, the points within this of the matched near side
+  double side_min_height = 0.08;    // m, face points above (the ground's noise below)
+  double side_top_clearance = 0.04;  // m, face points this far below their flush box's top
+  int side_min_points = 40;         // fewer face points: the template's pose is kept
+  double side_min_span = 0.6;       // m, the face points' extent along the axis needed
+  double side_max_turn = 0.17453292519943295;  // rad (10°), a larger correction is refused
 
   EIGEN_MAKE_ALIGNED_OPERATOR_NEW
 };
@@ -100,6 +109,12 @@ struct VehicleDetection {
   std::size_t occupied_cells = 0;  // of the fine heightmap
   std::size_t poses_scored = 0, samples_read = 0;  // the search's cost, all levels
   std::size_t vehicle_points = 0, other_points = 0;  // after the split (the stage fills them)
+  // The near-side refinement: whether it moved the pose (else why not), its face points, and
+  // the template's pose before it.
+  bool side_refined = false;
+  std::string side_why;
+  std::size_t side_points = 0;
+  double template_x = 0.0, template_y = 0.0, template_yaw = 0.0;
   std::string frame_id;
   double stamp = 0.0;
 
@@ -159,10 +174,13 @@ class VehicleTemplate {
 // allowed), refined with their 180° flips on the 2 x level, the best and its flip refined on
 // the finest level; found when the best scores min_score. README.md has the steps.
 // `ground` (optional): the rectified cloud's ground points (any others are ignored), the free
-// space that pins a footprint whose far part is hidden.
+// space that pins a footprint whose far part is hidden. With options.refine_side the pose is
+// then refined on the long side facing `viewpoint` (the sensor's x, y in the cloud's frame;
+// the frame's origin when null).
 VehicleDetection detect_vehicle(const pcl::PointCloud<pcl::PointXYZ>& points,
                                 const VehicleDetectorOptions& options,
-                                const pcl::PointCloud<pcl::PointXYZ>* ground = nullptr);
+                                const pcl::PointCloud<pcl::PointXYZ>* ground = nullptr,
+                                const Eigen::Vector2d* viewpoint = nullptr);
 
 // Which points lie in the footprint grown by options.margin (any height).
 std::vector<bool> vehicle_mask(const pcl::PointCloud<pcl::PointXYZ>& points,
@@ -171,6 +189,26 @@ std::vector<bool> vehicle_mask(const pcl::PointCloud<pcl::PointXYZ>& points,
 
 // The planar pose (x, y, yaw) as an isometry: rotation about z, on the ground.
 Eigen::Isometry3d planar_pose(double x, double y, double yaw);
+
+// A vehicle that does not move while the robot walks to it (seed 002 §IV: the approach walks
+// to a P_entry fixed in the odometric frame), seen in a fixed frame: its pose is the median
+// of the last `window` detections whose near side was refined (those are within a fraction
+// of a degree; the template alone can be degrees off, seen from close by with only the
+// doorway in view), or of every found detection while none was refined. One frame's wrong
+// match (the vehicle half out of view) then moves nothing.
+class VehicleHold {
+ public:
+  explicit VehicleHold(int window) : window_(window) {}
+  void add(const VehicleDetection& d);
+  bool has_pose() const { return !refined_.empty() || !found_.empty(); }
+  // x, y (m), yaw (rad) of the held vehicle; only when has_pose().
+  Eigen::Vector3d pose() const;
+  int refined() const { return static_cast<int>(refined_.size()); }
+
+ private:
+  int window_;
+  std::vector<Eigen::Vector3d> refined_, found_;
+};
 
 }  // namespace plexus::segmenters
 

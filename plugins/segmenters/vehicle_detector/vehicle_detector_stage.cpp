@@ -3,12 +3,16 @@
 //   ground:  { use: ground_tracker, inputs: { cloud: merge.cloud } }
 //   vehicle: { use: vehicle_detector, inputs: { cloud: ground.obstacles } }
 //   # vehicle.vehicle: the vehicle frame in the ground frame; vehicle.vehicle_cloud: its points
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "plexus/frame_check.hpp"
 #include "plexus/plexus.hpp"
 #include "plexus/plugin_export.hpp"
+#include "plexus/frames.hpp"
 #include "plexus/types/cloud.hpp"
 #include "plexus/types/pose.hpp"
 #include "vehicle_detector.hpp"
@@ -53,6 +57,13 @@ VehicleDetectorOptions read_options(const plexus::Params& p) {
   const std::vector<double>& yaw = p.numbers("yaw_range");
   o.yaw_min = yaw[0] * kDeg;
   o.yaw_max = yaw[1] * kDeg;
+  o.refine_side = p.boolean("refine_side");
+  o.side_band = p.real("side_band");
+  o.side_min_height = p.real("side_min_height");
+  o.side_top_clearance = p.real("side_top_clearance");
+  o.side_min_points = int(p.integer("side_min_points"));
+  o.side_min_span = p.real("side_min_span");
+  o.side_max_turn = p.real("side_max_turn") * kDeg;
   validate(o);
   return o;
 }
@@ -74,7 +85,12 @@ class VehicleDetectorStage final : public plexus::Stage {
              "on occupied ring cells, -free_weight on footprint cells seen as ground only (with "
              "the optional ground_cloud), 0 on unobserved cells. Below min_score (or an empty "
              "cloud) the frame is counted not_found with the reason and `vehicle` is not "
-             "output. Results: found, score, flip_score, x, y, yaw_deg; counter not_found.")
+             "output. Then (refine_side) a Huber line through the vertical-face points of the "
+             "long side facing the robot (within side_band of it, along the boxes flush with "
+             "it, from side_min_height to side_top_clearance below the box's top) gives the yaw and the side's offset; "
+             "too few or too short: the template's pose, counted side_fallback. Results: "
+             "found, score, flip_score, x, y, yaw_deg, side_points; counters not_found, "
+             "side_fallback.")
         .input<plexus::Cloud>("cloud", "obstacle points, rectified: z up, ground at z = 0 and "
                                        "removed (ground_tracker's obstacles)")
         .optional_input<plexus::Cloud>("ground_cloud",
@@ -83,10 +99,16 @@ class VehicleDetectorStage final : public plexus::Stage {
                                        "ground only are free, which pins a footprint whose "
                                        "far part is hidden")
             .needs_same(plexus::property::frame, "cloud", plexus::property::frame)
+        .optional_input<plexus::Pose>("robot",
+                                      "the sensor's (robot's) pose in the cloud's frame: the "
+                                      "near side refined is the one facing it (default: the "
+                                      "frame's origin)")
+            .needs_same(plexus::property::frame, "cloud", plexus::property::frame)
         .output<plexus::Pose>("vehicle", "the vehicle frame in the cloud's frame (origin at "
                                          "the body's centre on the ground, x forward, y to "
                                          "the driver's side); sensor_frame_id 'vehicle'; only "
-                                         "on frames where it was found")
+                                         "on frames where it was found (with `hold`: from the "
+                                         "first found on, the held pose)")
             .has_like(plexus::property::frame, "cloud")
         .output<plexus::Cloud>("vehicle_cloud", "the input points inside the footprint grown "
                                                 "by margin (empty when not found)")
@@ -134,11 +156,38 @@ class VehicleDetectorStage final : public plexus::Stage {
                         "in view)"))
         .param(ParamSpec::numbers("yaw_range", {-180.0, 180.0}).size(2).unit("deg")
                    .doc("bounds of the vehicle's yaw (default: any)"))
+        .param(ParamSpec::boolean("refine_side", d.refine_side)
+                   .doc("refine yaw and lateral position on the near long side's faces"))
+        .param(ParamSpec::real("side_band", d.side_band).unit("m").range(0.005, 1.0)
+                   .doc("face points within this of the matched near side (then of the "
+                        "first line)"))
+        .param(ParamSpec::real("side_min_height", d.side_min_height).unit("m").at_least(0.0)
+                   .doc("face points above this (the ground's noise below)"))
+        .param(ParamSpec::real("side_top_clearance", d.side_top_clearance).unit("m")
+                   .at_least(0.0)
+                   .doc("face points this far below the top of the box flush with the side "
+                        "(its top surface's noisy points above)"))
+        .param(ParamSpec::integer("side_min_points", d.side_min_points).range(3, 1000000)
+                   .doc("fewer face points: the template's pose is kept (side_fallback)"))
+        .param(ParamSpec::real("side_min_span", d.side_min_span).unit("m").range(0.01, 100.0)
+                   .doc("the face points' extent along the axis a yaw needs"))
+        .param(ParamSpec::real("side_max_turn", d.side_max_turn / kDeg).unit("deg")
+                   .range(0.1, 45.0)
+                   .doc("a line turned more than this from the template is refused"))
+        .param(ParamSpec::integer("hold", 0).range(0, 100000)
+                   .doc("0: every frame's own detection. N > 0: the vehicle does not move (the "
+                        "cloud must be in the fixed frame `world`): `vehicle` and the split use "
+                        "the median of the last N detections whose near side was refined (of "
+                        "every found one while none was), also on frames without a detection"))
         .check(plexus::check_by_throwing([](const plexus::Params& p) { read_options(p); }))
         .build();
   }
 
-  void configure(const plexus::Params& p) override { options_ = read_options(p); }
+  void configure(const plexus::Params& p) override {
+    options_ = read_options(p);
+    hold_window_ = static_cast<int>(p.integer("hold"));
+    hold_.emplace(std::max(1, hold_window_));
+  }
 
   void process(plexus::StageContext& ctx) override {
     const auto cloud = ctx.input<plexus::Cloud>("cloud");
@@ -147,8 +196,19 @@ class VehicleDetectorStage final : public plexus::Stage {
       throw plexus::Error(ctx.stage_id() + ": input 'ground_cloud' is in frame '" +
                           ground->frame_id + "', input 'cloud' in '" + cloud->frame_id +
                           "': both must be the same rectified frame");
-    VehicleDetection d =
-        detect_vehicle(cloud->points, options_, ground ? &ground->points : nullptr);
+    const auto robot = ctx.input<plexus::Pose>("robot");
+    Eigen::Vector2d viewpoint = Eigen::Vector2d::Zero();
+    if (robot) {
+      try {
+        plexus::require_same_frame(cloud->frame_id, robot->frame_id, "robot");
+        plexus::require_valid(*robot, "input 'robot'");
+      } catch (const plexus::Error& e) {
+        throw plexus::Error(ctx.stage_id() + ": " + e.what());
+      }
+      viewpoint = robot->world_from_sensor.translation().head<2>();
+    }
+    VehicleDetection d = detect_vehicle(cloud->points, options_,
+                                        ground ? &ground->points : nullptr, &viewpoint);
     d.frame_id = cloud->frame_id;
     d.stamp = cloud->stamp;
     plexus::Cloud vehicle_cloud, others;
@@ -157,7 +217,34 @@ class VehicleDetectorStage final : public plexus::Stage {
     auto& results = ctx.results();
     results.record("found", d.found ? 1.0 : 0.0);
     if (d.found) {
-      const std::vector<bool> in = vehicle_mask(cloud->points, d.world_from_vehicle, options_);
+      results.record("score", d.score);
+      results.record("flip_score", d.flip_score);
+      results.record("x", d.x);
+      results.record("y", d.y);
+      results.record("yaw_deg", d.yaw / kDeg);
+      results.record("side_points", double(d.side_points));
+      if (options_.refine_side && !d.side_refined) results.count("side_fallback");
+    } else {
+      results.count("not_found");
+    }
+    // The pose the frame's outputs use: this frame's, or the held one.
+    std::optional<Eigen::Isometry3d> vehicle;
+    if (d.found) vehicle = d.world_from_vehicle;
+    if (hold_window_ > 0) {
+      if (cloud->frame_id != plexus::kWorldFrame)
+        throw plexus::Error(ctx.stage_id() + ": `hold` needs the cloud in the fixed frame '" +
+                            std::string(plexus::kWorldFrame) + "', got '" + cloud->frame_id +
+                            "' (a moving frame would drag the held vehicle along)");
+      hold_->add(d);
+      vehicle.reset();
+      if (hold_->has_pose()) {
+        const Eigen::Vector3d h = hold_->pose();
+        vehicle = planar_pose(h.x(), h.y(), h.z());
+        results.record("held_yaw_deg", h.z() / kDeg);
+      }
+    }
+    if (vehicle) {
+      const std::vector<bool> in = vehicle_mask(cloud->points, *vehicle, options_);
       for (std::size_t i = 0; i < in.size(); ++i) {
         const auto& p = cloud->points.points[i];
         if (in[i])
@@ -167,19 +254,13 @@ class VehicleDetectorStage final : public plexus::Stage {
       }
       d.vehicle_points = vehicle_cloud.size();
       d.other_points = others.size();
-      results.record("score", d.score);
-      results.record("flip_score", d.flip_score);
-      results.record("x", d.x);
-      results.record("y", d.y);
-      results.record("yaw_deg", d.yaw / kDeg);
       plexus::Pose pose;
-      pose.world_from_sensor = d.world_from_vehicle;
+      pose.world_from_sensor = *vehicle;
       pose.frame_id = cloud->frame_id;
       pose.sensor_frame_id = "vehicle";
       pose.stamp = cloud->stamp;
       ctx.output("vehicle", std::move(pose));
     } else {
-      results.count("not_found");
       for (const auto& p : cloud->points.points)
         if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
           others.points.push_back(p);
@@ -192,6 +273,8 @@ class VehicleDetectorStage final : public plexus::Stage {
 
  private:
   VehicleDetectorOptions options_;
+  int hold_window_ = 0;
+  std::optional<VehicleHold> hold_;
 };
 
 plexus::PluginManifest manifest() {

@@ -108,7 +108,10 @@ TEST(VehicleDetector, RecoversTheTemplatesPoseFromAPartialNoisyView) {
     add_clutter(c, side.x(), side.y(), 0.4, 0.5);
     add_clutter(c, end.x(), end.y(), 0.3, 0.9);
     add_clutter(c, 0.8, -1.5, 0.5, 1.0);
-    const VehicleDetection d = detect_vehicle(c, o);
+    // The faces drawn are those turned to -y_v: the view (for the near-side refinement) is
+    // from there.
+    const Eigen::Vector2d view = (v * Eigen::Vector3d(0, -3, 0)).head<2>();
+    const VehicleDetection d = detect_vehicle(c, o, nullptr, &view);
     ASSERT_TRUE(d.found) << d.why;
     EXPECT_NEAR(d.x, at.x, o.cell) << at.yaw / kDeg;
     EXPECT_NEAR(d.y, at.y, o.cell) << at.yaw / kDeg;
@@ -353,6 +356,119 @@ std::string case_name(const ::testing::TestParamInfo<Case>& info) {
 INSTANTIATE_TEST_SUITE_P(Poses, HuboScene, ::testing::ValuesIn(kCases), case_name);
 INSTANTIATE_TEST_SUITE_P(HeldOut, HuboScene, ::testing::ValuesIn(kHeldOut), case_name);
 
+// --- the near-side refinement on hubo_ingress's scene -------------------------------------
+//
+// The doorway stage takes the vehicle's axis from here and P_entry's heading with it (seed
+// 002, §V's ±2.5° target zone): the yaw within 0.5° and the near side (the doorway line)
+// within 2 cm, from the start (3.4 m from the side), after walking 1.5 m and standing at
+// P_entry (0.25 m from the side, part of the vehicle in view).
+
+enum class Standpoint { start, walked, entry };
+
+struct SideCase {
+  const char* name;
+  double vx, vy, vyaw_deg, floor;
+  Standpoint at;
+  // At P_entry with a floor at or below 0.25 m the cameras see the doorway's 0.6 m only: the
+  // seat's side (inset), the floor's top, no flush face below it. The refinement then falls
+  // back to the template (asserted, with the template's figures printed): not yet within
+  // the bounds (README "Weak points").
+  bool face_in_view = true;
+};
+
+// Developed on: the default vehicle (the refinement's defaults were set and checked here).
+const SideCase kSideDeveloped[] = {
+    {"default_start", 4.0, 0.0, -90, 0.25, Standpoint::start},
+    {"default_walked", 4.0, 0.0, -90, 0.25, Standpoint::walked},
+    {"default_entry", 4.0, 0.0, -90, 0.25, Standpoint::entry, false},
+};
+// Held out: written before the refinement was first run on them, run once for the README.
+const SideCase kSideHeldOut[] = {
+    {"h1_start", 4.3, 0.3, -82, 0.15, Standpoint::start},
+    {"h1_walked", 4.3, 0.3, -82, 0.15, Standpoint::walked},
+    {"h1_entry", 4.3, 0.3, -82, 0.15, Standpoint::entry, false},
+    {"h2_start", 3.8, -0.4, -97, 0.40, Standpoint::start},
+    {"h2_walked", 3.8, -0.4, -97, 0.40, Standpoint::walked},
+    {"h2_entry", 3.8, -0.4, -97, 0.40, Standpoint::entry},
+    {"h3_start", 4.6, 0.5, -88, 0.32, Standpoint::start},
+    {"h3_walked", 4.6, 0.5, -88, 0.32, Standpoint::walked},
+    {"h3_entry", 4.6, 0.5, -88, 0.32, Standpoint::entry},
+    {"h4_start", 4.0, -0.2, -100, 0.20, Standpoint::start},
+    {"h4_entry", 4.0, -0.2, -100, 0.20, Standpoint::entry, false},
+    {"h5_walked", 4.2, 0.1, -80, 0.38, Standpoint::walked},
+    {"h5_entry", 4.2, 0.1, -80, 0.38, Standpoint::entry},
+};
+
+void PrintTo(const SideCase& c, std::ostream* os) { *os << c.name; }
+
+// The errors of a vehicle pose: yaw, and the near side's offset at the doorway's middle
+// (x_v = 0.2) along the true side's outward normal (+: toward the robot).
+struct SideError {
+  double yaw_deg, side;
+};
+SideError side_error(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d& truth,
+                     const Eigen::Vector2d& robot) {
+  const double near = (truth.inverse() * Eigen::Vector3d(robot.x(), robot.y(), 0)).y() < 0
+                          ? -1.0 : 1.0;
+  const Eigen::Vector3d door(0.5 * (HuboIngress::kFloorX0 + HuboIngress::kFloorX1),
+                             near * HuboIngress::kHalfWidth, 0.0);
+  const Eigen::Vector3d normal = truth.linear() * Eigen::Vector3d(0, near, 0);
+  const Eigen::Matrix3d r = estimate.linear(), t = truth.linear();
+  return {std::remainder(std::atan2(r(1, 0), r(0, 0)) - std::atan2(t(1, 0), t(0, 0)),
+                         2 * M_PI) / kDeg,
+          normal.dot(estimate * door - truth * door)};
+}
+
+class HuboSide : public ::testing::TestWithParam<SideCase> {};
+
+TEST_P(HuboSide, YawWithinHalfADegreeAndTheNearSideWithin2cm) {
+  const SideCase& k = GetParam();
+  HuboIngressConfig config;
+  config.vehicle_x = k.vx, config.vehicle_y = k.vy, config.vehicle_yaw = k.vyaw_deg * kDeg;
+  config.floor_height = k.floor;
+  if (k.at == Standpoint::entry) {
+    const Eigen::Isometry3d entry = HuboIngress(config).entry_pose();
+    config.start_x = entry.translation().x(), config.start_y = entry.translation().y();
+    config.start_yaw = std::atan2(entry.linear()(1, 0), entry.linear()(0, 0));
+  }
+  HuboIngress scene(config);
+  if (k.at == Standpoint::walked)
+    for (int i = 0; i < 90; ++i) scene.advance(1.0 / 30, {0.5, 0.0});  // 1.5 m
+  const SceneCloud sc = obstacles(scene, 7);
+  plexus::Pose robot;
+  robot.world_from_sensor = scene.world_from_base();
+  robot.frame_id = "world";
+  robot.sensor_frame_id = "base";
+
+  plexus::testing::StageHarness stage("vehicle_detector", "{}");
+  stage.set_input("cloud", sc.cloud);
+  stage.set_input("robot", robot);
+  stage.run();
+  const auto d = stage.output<VehicleDetection>("detection");
+  ASSERT_TRUE(d->found) << k.name << ": " << d->why;
+  EXPECT_EQ(d->side_refined, k.face_in_view) << k.name << ": " << d->side_why;
+  const Eigen::Vector2d at(scene.x(), scene.y());
+  const Eigen::Isometry3d truth = scene.world_from_vehicle();
+  const SideError e = side_error(stage.output<plexus::Pose>("vehicle")->world_from_sensor,
+                                 truth, at);
+  const SideError before =
+      side_error(planar_pose(d->template_x, d->template_y, d->template_yaw), truth, at);
+  if (k.face_in_view) {
+    EXPECT_LE(std::abs(e.yaw_deg), 0.5) << k.name;
+    EXPECT_LE(std::abs(e.side), 0.02) << k.name;
+  }
+  std::printf("%-16s template dyaw %+.2f deg side %+.3f m -> refined dyaw %+.2f deg side "
+              "%+.3f m (%zu face points)\n",
+              k.name, before.yaw_deg, before.side, e.yaw_deg, e.side, d->side_points);
+}
+
+std::string side_case_name(const ::testing::TestParamInfo<SideCase>& info) {
+  return info.param.name;
+}
+INSTANTIATE_TEST_SUITE_P(Developed, HuboSide, ::testing::ValuesIn(kSideDeveloped),
+                         side_case_name);
+INSTANTIATE_TEST_SUITE_P(HeldOut, HuboSide, ::testing::ValuesIn(kSideHeldOut), side_case_name);
+
 TEST(VehicleDetectorStage, TakesTheGroundCloudInTheSameFrameOnly) {
   std::mt19937 rng(4);
   const Eigen::Isometry3d v = planar_pose(4.0, 0.0, -90 * kDeg);
@@ -392,6 +508,61 @@ TEST(VehicleDetectorStage, ANotFoundFrameIsCountedWithoutAVehicleOutput) {
   EXPECT_EQ(stage.output<plexus::Cloud>("vehicle_cloud")->size(), 0u);
   EXPECT_EQ(stage.results().counters().at("not_found"), 1);
   EXPECT_EQ(stage.results().series().at("found").values(), (std::vector<double>{0}));
+}
+
+TEST(VehicleHold, TheMedianOfRefinedDetectionsOverridesTemplateOnes) {
+  VehicleHold hold(3);
+  EXPECT_FALSE(hold.has_pose());
+  VehicleDetection d;
+  d.found = true;
+  d.x = 4.0, d.y = 0.1, d.yaw = -1.0;  // template only: used while nothing better came
+  hold.add(d);
+  ASSERT_TRUE(hold.has_pose());
+  EXPECT_EQ(hold.pose(), Eigen::Vector3d(4.0, 0.1, -1.0));
+  d.side_refined = true;
+  for (double x : {3.9, 5.0, 3.95, 3.97}) {  // 5.0: one wrong frame, then the window of 3
+    d.x = x;
+    d.yaw = -1.5 + (x - 3.9);
+    hold.add(d);
+  }
+  EXPECT_EQ(hold.refined(), 3);
+  EXPECT_DOUBLE_EQ(hold.pose().x(), 3.97);  // median of 5.0, 3.95, 3.97
+  EXPECT_NEAR(hold.pose().z(), -1.5 + 0.07, 1e-12);
+  d.found = false;
+  d.x = 9.0;
+  hold.add(d);
+  EXPECT_DOUBLE_EQ(hold.pose().x(), 3.97);
+}
+
+TEST(VehicleDetectorStage, HoldKeepsTheVehicleOnFramesWithoutADetectionInTheWorldOnly) {
+  std::mt19937 rng(5);
+  const Eigen::Isometry3d v = planar_pose(4.0, 0.0, -90 * kDeg);
+  plexus::Cloud cloud, ground, empty;
+  cloud.frame_id = ground.frame_id = empty.frame_id = "world";
+  cloud.points = vehicle_points(v, 0.2, rng);
+  ground.points = ground_points(v, {});
+  plexus::testing::StageHarness stage("vehicle_detector", "{ hold: 10 }");
+  stage.set_input("cloud", cloud);
+  stage.set_input("ground_cloud", ground);
+  stage.run();
+  ASSERT_TRUE(stage.has_output("vehicle"));
+  const Eigen::Vector3d first = stage.output<plexus::Pose>("vehicle")->world_from_sensor.translation();
+  EXPECT_LE((first - v.translation()).norm(), 0.05);
+  stage.set_input("cloud", empty);  // nothing seen: the vehicle is where it was
+  stage.set_input("ground_cloud", empty);
+  stage.run();
+  ASSERT_TRUE(stage.has_output("vehicle"));
+  EXPECT_EQ(stage.output<plexus::Pose>("vehicle")->world_from_sensor.translation(), first);
+  EXPECT_FALSE(stage.output<VehicleDetection>("detection")->found);
+  plexus::testing::StageHarness moving("vehicle_detector", "{ hold: 10 }");
+  cloud.frame_id = "ground";
+  moving.set_input("cloud", cloud);
+  try {
+    moving.run();
+    ADD_FAILURE() << "hold took a cloud in a moving frame";
+  } catch (const plexus::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("world"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -1,14 +1,13 @@
-// heightmap_png_hubo_test.cpp — the sink on seed 002's embedded scene: pipelines/hubo.yaml (read,
-// not edited) with a costmap, a plan to P_entry and this sink added, run by the real CLI; the
-// pictures hold the floor rectangle's blue outline and green inliers, the doorway edge, the
-// path and its subgoals, P_entry at the scene's truth (3.15, -0.2) and the robot at the start.
+// heightmap_png_hubo_test.cpp — the sink on seed 002's embedded scene: pipelines/hubo.yaml's
+// own `picture` stage, run by the real CLI for the search and the first plan (21 frames, every
+// 20th drawn); the picture holds the floor rectangle's blue outline and green inliers, the
+// doorway edge, the path and its subgoals, P_entry at the scene's truth (3.15, -0.2) and the
+// costmap with the vehicle's body.
 //
 //   ninja -C build heightmap_png_hubo_test plexus_cli && ctest --test-dir build -R HeightmapPngHubo
 //   HEIGHTMAP_PNG_KEEP=/tmp/hubo.png ...   # to look at the picture
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include <opencv2/imgcodecs.hpp>
@@ -25,33 +24,7 @@ namespace fs = std::filesystem;
 // The region drawn, 2 cm cells, 2 px a cell: P_entry's cell from these.
 constexpr double kX0 = -1.0, kY0 = -2.5, kCell = 0.02;
 constexpr int kScale = 2, kHeightCells = 250;
-
-const char* kExtraStages = R"(
-  grid:
-    use: occupancy_grid
-    inputs: { cloud: ground.cloud, pose: ground.rectification }
-    params: { resolution: 0.05, origin_x: -1.0, origin_y: -2.5, width: 120, height: 100,
-              inscribed_radius: 0.1, inflation_radius: 0.3 }
-
-  plan:
-    use: astar_grid
-    inputs: { grid: grid.grid, goal: doorway.entry, start: ground.rectification }
-    params: { unknown_passable: true }
-
-  pictures:
-    use: heightmap_png
-    inputs: { cloud: ground.cloud, floor: doorway.floor, impingements: doorway.impingements,
-              entry: doorway.entry, robot: ground.rectification, path: plan.path,
-              subgoals: plan.subgoals, grid: grid.grid }
-    params: { every: 20, region: [-1.0, -2.5, 5.0, 2.5], z_max: 1.8, marker_radius: 0.08 }
-)";
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+constexpr const char* kRegion = "picture.region=[-1.0, -2.5, 5.0, 2.5]";
 
 int count(const cv::Mat& img, const cv::Rect& area, const cv::Vec3b& colour) {
   int n = 0;
@@ -62,14 +35,10 @@ int count(const cv::Mat& img, const cv::Rect& area, const cv::Vec3b& colour) {
 
 TEST(HeightmapPngHubo, TheSearchAndThePlanOnTheEmbeddedScene) {
   plexus::testing::ScratchDir dir;
-  // The ground frame named world: standing at the start it is the scene's world (hubo.yaml's
-  // doc), and occupancy_grid wants world-frame points.
-  const fs::path yaml = dir / "hubo_heightmap.yaml";
-  std::ofstream(yaml) << slurp(fs::path(PLEXUS_TEST_SOURCE_DIR) / "pipelines" / "hubo.yaml")
-                      << kExtraStages;
-  const auto r = test::run_process({PLEXUS_EXE, "run", yaml.string(), "--out",
-                                    (dir / "out").string(), "--frames", "21", "--quiet", "--set",
-                                    "ground.ground_frame=world"});
+  const auto r = test::run_process(
+      {PLEXUS_EXE, "run", (fs::path(PLEXUS_TEST_SOURCE_DIR) / "pipelines" / "hubo.yaml").string(),
+       "--out", (dir / "out").string(), "--frames", "21", "--quiet", "--set", "picture.every=20",
+       "--set", kRegion});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir / "out" / "heightmap" / "frame_000000.png"));
   EXPECT_FALSE(fs::exists(dir / "out" / "heightmap" / "frame_000001.png"));
@@ -93,8 +62,8 @@ TEST(HeightmapPngHubo, TheSearchAndThePlanOnTheEmbeddedScene) {
   // The vehicle's body is an obstacle on the costmap; far cells have no data.
   EXPECT_GT(count(img, costmap, heightmap_colour::kCostObstacle), 5000);
   EXPECT_GT(count(img, heightmap, heightmap_colour::kNoData), 10000);
-  // P_entry's disc at the scene's truth (3.15, -0.2): doorway's estimate is within 6 cm of it,
-  // the disc 8 cm.
+  // P_entry's disc (the mission's, the median of 10 sightings) at the scene's truth (3.15,
+  // -0.2): within 4 cm of it, the disc 6 cm.
   const int col = static_cast<int>((3.15 - kX0) / kCell) * kScale;
   const int row = (kHeightCells - 1 - static_cast<int>((-0.2 - kY0) / kCell)) * kScale;
   EXPECT_GT(count(img, cv::Rect(col - 4, row - 4, 9, 9), heightmap_colour::kEntry), 20);

@@ -23,14 +23,13 @@
 namespace plexus::trackers {
 namespace {
 
-constexpr const char* kOdomFrame = "odom";
-
 // The configuration: the odometry's parameters and where the camera sits on the body.
 struct VoConfig {
   VisualOdometryParams vo;
   bool mounted = false;
   Eigen::Isometry3d body_from_camera = Eigen::Isometry3d::Identity();
   std::string sensor_frame = "camera";
+  std::string odom_frame = "odom";
 };
 
 // Moves the class's covariance, over a left perturbation exp(δ) of the pose in odom axes about
@@ -91,6 +90,8 @@ VoConfig read_vo_params(const plexus::Params& p) {
     if (config.sensor_frame.empty())
       throw plexus::ParamError("body_frame", "must name the body's frame");
   }
+  config.odom_frame = p.string("frame");
+  if (config.odom_frame.empty()) throw plexus::ParamError("frame", "must name the odometry frame");
   // initial_pose is the body's pose with a mount, so the camera starts at odom_from_body · mount
   v.initial = initial * config.body_from_camera;
   return config;
@@ -117,12 +118,12 @@ class VisualOdometryStage final : public plexus::Stage {
         .input<plexus::ColorImage>("color", "the colour image (CV_8UC3, BGR)")
         .input<plexus::DepthImage>("depth", "the depth registered to the colour image: same size "
                                             "and intrinsics")
-        .output<plexus::Pose>("pose", "the camera's pose in the odometry frame \"odom\" (the "
+        .output<plexus::Pose>("pose", "the camera's pose in the odometry frame `frame` (the "
                                       "start, or initial_pose), sensor frame \"camera\"; with "
                                       "`mount`, the body's (odom_from_camera · mount⁻¹), sensor "
                                       "frame `body_frame`; covariance over (x, y, z, and a "
                                       "small rotation vector in odom axes)")
-            .has(property::frame, kOdomFrame)
+            .has_from_param(property::frame, "frame")
         .param(ParamSpec::integer("max_features", d.max_features).range(10, 5000)
                    .doc("tracks kept at most"))
         .param(ParamSpec::real("quality_level", d.quality_level).range(1e-4, 1)
@@ -176,6 +177,10 @@ class VisualOdometryStage final : public plexus::Stage {
                    .doc("the camera on the body: x y z (m) roll pitch yaw (deg), as "
                         "merge_clouds' mount_i (plexus::camera_mount); the output is then the "
                         "body's pose. Unset: the camera's"))
+        .param(ParamSpec::string("frame", "odom")
+                   .doc("the odometry frame's id: `world` when the odometry is the pipeline's "
+                        "world (fixed to the ground at the robot's start, what to_world and "
+                        "occupancy_grid take)"))
         .param(ParamSpec::string("body_frame", "base")
                    .doc("the output's sensor_frame_id with `mount`"))
         .check(plexus::check_by_throwing([](const plexus::Params& p) { read_vo_params(p); }))
@@ -221,7 +226,7 @@ class VisualOdometryStage final : public plexus::Stage {
     plexus::Pose pose;
     pose.world_from_sensor = f.odom_from_camera * config_.body_from_camera.inverse();
     pose.covariance = pose_covariance(f.covariance, pose.world_from_sensor.translation());
-    pose.frame_id = kOdomFrame;
+    pose.frame_id = config_.odom_frame;
     pose.sensor_frame_id = config_.sensor_frame;
     pose.stamp = color->stamp;
     ctx.output("pose", std::move(pose));
