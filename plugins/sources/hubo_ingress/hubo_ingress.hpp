@@ -94,7 +94,12 @@ class HuboIngress {
   // The same at a body velocity (vx forward, vy left m/s, w rad/s): a sidestep has vy only.
   void advance(double dt, double vx, double vy, double w);
   // Camera `index` (0 upper, 1 lower) at now(); the noise depends on (seed, index, frame).
+  // Each ray tests only the primitives whose projected bounds cover its 16 × 16 pixel tile and
+  // that can lie nearer than its nearest hit so far.
   void render(int index, std::uint64_t frame, HuboCameraFrame& out) const;
+  // The same, bit for bit, by the straightforward path (every ray against every primitive, the
+  // shading recomputed per pixel): for the identity test and the bench only.
+  void render_reference(int index, std::uint64_t frame, HuboCameraFrame& out) const;
 
   double now() const { return t_; }
   // The unicycle's point (between the feet) and heading, without sway.
@@ -140,11 +145,41 @@ class HuboIngress {
 
  private:
   void build_scene();
-  Eigen::Vector3d shade(int surface, const Eigen::Vector3d& hit) const;
+  Eigen::Vector3d shade_reference(int surface, const Eigen::Vector3d& hit) const;
+  // The last coarse and fine texture cells shade() hashed: neighbouring pixels mostly share
+  // them (a 0.1 m cell spans about 14 pixels at 2 m), and the hash is a pure function.
+  struct TextureCells {
+    std::uint64_t key[2] = {~0ULL, ~0ULL};
+    std::int64_t i[2] = {0, 0}, j[2] = {0, 0};
+    double value[2] = {0.0, 0.0};
+  };
+  Eigen::Vector3d shade(int surface, const Eigen::Vector3d& hit, TextureCells& cells) const;
+  // The ray cast of one camera: the nearest hit's depth per pixel (kNoHit none) and surface;
+  // every ray against every primitive, or against its tile's candidates (the same result).
+  void cast_reference(const Eigen::Isometry3d& camera, std::vector<double>& depth,
+                      std::vector<int>& surface) const;
+  void cast(const Eigen::Isometry3d& camera, std::vector<double>& depth,
+            std::vector<int>& surface) const;
+  // The cast's depths to the frame: the noisy cloud, the depth image and the shaded colour,
+  // by shade_reference and std::lround, or by shade and their inline equivalents.
+  template <bool kReference>
+  void develop(int index, std::uint64_t frame, const Eigen::Isometry3d& camera,
+               const std::vector<double>& depth, HuboCameraFrame& out) const;
 
   HuboIngressConfig config_;
   PixelRays rays_;
   std::vector<Primitive, Eigen::aligned_allocator<Primitive>> primitives_;
+  // Per primitive, what shade() would otherwise recompute per pixel (the same expressions, so
+  // the same bits): the box's inverse pose, the capsule's unit axis and length; and the eight
+  // corners (world) of a box holding it, whose projection bounds it in the image.
+  struct ShadingFrame {
+    Eigen::Isometry3d local_from_world = Eigen::Isometry3d::Identity();
+    Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+    double length = 0.0;
+    EIGEN_MAKE_ALIGNED_OPERATOR_NEW
+  };
+  std::vector<ShadingFrame, Eigen::aligned_allocator<ShadingFrame>> shading_;
+  std::vector<std::array<Eigen::Vector3d, 8>> corners_;
   double t_ = 0.0;
   double x_ = 0.0, y_ = 0.0, yaw_ = 0.0;
   double amplitude_ = 0.0;

@@ -374,5 +374,96 @@ TEST(HuboIngress, RefusesAStartInsideAnObstacle) {
   EXPECT_ANY_THROW(StageHarness("hubo_ingress", "{obstacles: [1, 2, 3]}"));
 }
 
+// The culled, tiled ray cast against the straightforward one: every output bit for bit.
+void expect_render_matches_reference(const HuboIngress& scene, std::uint64_t frame,
+                                     const std::string& what, int* primitive_pixels) {
+  for (int index = 0; index < 2; ++index) {
+    HuboCameraFrame fast, reference;
+    scene.render(index, frame, fast);
+    scene.render_reference(index, frame, reference);
+    const std::string where = what + ", camera " + std::to_string(index);
+    EXPECT_TRUE(same_mat(fast.depth, reference.depth)) << where;
+    EXPECT_TRUE(same_mat(fast.color, reference.color)) << where;
+    EXPECT_EQ(fast.surface, reference.surface) << where;
+    ASSERT_EQ(fast.cloud.size(), reference.cloud.size()) << where;
+    EXPECT_EQ(fast.cloud.width, reference.cloud.width) << where;
+    EXPECT_EQ(fast.cloud.height, reference.cloud.height) << where;
+    int differing = 0;
+    for (std::size_t i = 0; i < fast.cloud.size(); ++i) {
+      const pcl::PointXYZ& a = fast.cloud.points[i];
+      const pcl::PointXYZ& b = reference.cloud.points[i];
+      for (const auto& [x, y] : {std::pair{a.x, b.x}, {a.y, b.y}, {a.z, b.z}}) {
+        if (std::isnan(x) != std::isnan(y) ||
+            (!std::isnan(x) && std::memcmp(&x, &y, sizeof(float)) != 0))
+          ++differing;
+      }
+    }
+    EXPECT_EQ(differing, 0) << where;
+    for (const int s : reference.surface) *primitive_pixels += s > 0 ? 1 : 0;
+  }
+}
+
+TEST(HuboIngress, CulledRenderIsBitIdenticalToTheReference) {
+  struct Case {
+    std::string what;
+    HuboIngressConfig config;
+    double v, w;  // the walk between the compared frames
+  };
+  std::vector<Case> cases;
+  const auto add = [&](const std::string& what, double v, double w, auto&& edit) {
+    Case c{what, HuboIngressConfig{}, v, w};
+    edit(c.config);
+    cases.push_back(c);
+  };
+  add("walking from the start", 0.5, 0.05, [](HuboIngressConfig&) {});
+  add("turning in place, seed 7", 0.0, 1.0, [](HuboIngressConfig& c) { c.depth.seed = 7; });
+  add("near the doorway, floor 0.15", 0.3, -0.2, [](HuboIngressConfig& c) {
+    c.floor_height = 0.15;
+    c.start_x = 3.0;
+    c.start_y = -0.2;
+  });
+  add("beside the vehicle, floor 0.40, seed 3", 0.2, 0.6, [](HuboIngressConfig& c) {
+    c.floor_height = 0.40;
+    c.depth.seed = 3;
+    c.start_x = 4.0;
+    c.start_y = -1.0;
+    c.start_yaw = 1.2;
+  });
+  add("far, no obstacles", 1.0, 0.0, [](HuboIngressConfig& c) {
+    c.obstacles.clear();
+    c.start_x = -4.0;
+    c.start_y = 1.5;
+    c.start_yaw = -0.2;
+  });
+  add("facing away, seed 11", 0.5, 0.3, [](HuboIngressConfig& c) {
+    c.depth.seed = 11;
+    c.start_yaw = 3.0;
+  });
+  // Bounds that reach the camera's plane or hold the camera: a tall box just ahead, and the
+  // robot standing inside another (its rays leave through the faces: the hit is the exit).
+  add("a tall box just ahead", 0.0, 0.4, [](HuboIngressConfig& c) {
+    c.obstacles = {{0.3, 0.0, 0.2, 0.2, 0.6, 2.5}, {-0.2, 0.6, 0.0, 0.3, 0.3, 1.5}};
+  });
+  add("inside a box", 0.0, 0.5, [](HuboIngressConfig& c) {
+    c.obstacles = {{0.0, 0.0, 0.3, 1.0, 0.8, 2.0}};
+  });
+  add("on the vehicle floor", 0.0, 0.8, [](HuboIngressConfig& c) {
+    c.start_x = 4.2;
+    c.start_y = -0.2;
+    c.start_yaw = 1.5707963267948966;
+  });
+  int primitive_pixels = 0;
+  for (const Case& c : cases) {
+    HuboIngress scene(c.config);
+    for (std::uint64_t frame = 0; frame < 5; ++frame) {
+      expect_render_matches_reference(scene, frame, c.what + ", frame " + std::to_string(frame),
+                                       &primitive_pixels);
+      scene.advance(0.4, {c.v, c.w});
+    }
+  }
+  // Not vacuous: many rays met the vehicle and the boxes, not only the ground and the sky.
+  EXPECT_GT(primitive_pixels, 200000);
+}
+
 }  // namespace
 }  // namespace plexus::sources

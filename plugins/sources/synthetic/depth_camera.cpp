@@ -88,15 +88,6 @@ void tangent_range(double a, double z, double r, double& lo, double& hi) {
 
 }  // namespace
 
-// Counter-based randomness: the noise of pixel i in frame f is a pure function of (seed, f, i),
-// so any frame can be rendered alone and gives the same bytes (Steele et al., SplitMix64).
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
-
 double standard_normal(std::uint64_t bits) {
   static const Ziggurat ziggurat;
   return ziggurat(bits);

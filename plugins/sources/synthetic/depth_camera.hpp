@@ -96,8 +96,14 @@ double intersect_capsule(const Eigen::Vector3d& origin, const Eigen::Vector3d& d
                          const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius);
 
 // Counter-based randomness (SplitMix64, Steele et al.): pure functions of their input, so the
-// noise of pixel i in frame f depends on (seed, f, i) only.
-std::uint64_t splitmix64(std::uint64_t x);
+// noise of pixel i in frame f depends on (seed, f, i) only. Inline: renderers draw several
+// words per pixel.
+inline std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
 // A standard normal drawn from the 64-bit random word `bits` (Doornik's ziggurat).
 double standard_normal(std::uint64_t bits);
 
