@@ -9,6 +9,7 @@ packages=(
   libboost-dev libboost-filesystem-dev
   libopenni2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  cyclonedds-dev cyclonedds-tools
 )
 
 sudo_cmd=()
