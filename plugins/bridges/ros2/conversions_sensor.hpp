@@ -1,0 +1,262 @@
+// conversions_sensor.hpp — ROS 2 sensor messages ↔ plexus port types (issue 13), pure
+// functions over the C structs idlc generates from idl/ (no DDS traffic).
+//
+//   const auto& msg = **reader.take(timeout);                       // sensor_msgs/PointCloud2
+//   try {
+//     plexus::ros2::CloudWithLabels in = plexus::ros2::cloud_from_ros(msg);
+//     in.cloud.frame_id = plexus::ros2::map_frame_id(frames, in.cloud.frame_id);
+//   } catch (const plexus::ros2::RefusedMessage& e) { ++dropped; }  // count it, go on
+//
+//   plexus::ros2::OwnedPointCloud2 out = plexus::ros2::cloud_to_ros(cloud);   // frees itself
+//   writer.write(*out);
+//
+// Refusals: a message that cannot be converted faithfully (big-endian data, a missing x/y/z
+// field, data shorter than its header says, an unknown encoding, a NaN in a pose, ...) throws
+// RefusedMessage, a plexus::Error whose text names the message type and what was expected.
+// It is a distinct type so the source stage can count such a message as dropped and go on
+// (a ROS graph may hold one bad publisher) while any other error still stops the pipeline.
+// Writing a plexus value that ROS cannot carry (a negative stamp, labels of another size than
+// the cloud) throws plain plexus::Error: that is a bug upstream in the pipeline, not a bad
+// message from outside.
+//
+// Frame ids are copied verbatim both ways; map them with map_frame_id (a table the stage's
+// parameter gives), so one conversion serves every robot's frame naming.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <dds/dds.h>
+
+#include "builtin_interfaces/msg/Time.h"
+#include "geometry_msgs/msg/PoseStamped.h"
+#include "nav_msgs/msg/Odometry.h"
+#include "plexus/error.hpp"
+#include "plexus/types/cloud.hpp"
+#include "plexus/types/images.hpp"
+#include "plexus/types/imu.hpp"
+#include "plexus/types/labels.hpp"
+#include "plexus/types/odometry.hpp"
+#include "plexus/types/pose.hpp"
+#include "plexus/types/robot.hpp"
+#include "sensor_msgs/msg/CameraInfo.h"
+#include "sensor_msgs/msg/Image.h"
+#include "sensor_msgs/msg/Imu.h"
+#include "sensor_msgs/msg/JointState.h"
+#include "sensor_msgs/msg/PointCloud2.h"
+
+namespace plexus::ros2 {
+
+// A ROS message that cannot be converted; the source stage counts it as dropped.
+class RefusedMessage : public Error {
+ public:
+  using Error::Error;
+};
+
+// sensor_msgs/PointField's datatype constants (PointField.msg). They are not in the IDL: idlc
+// compares identifiers case-insensitively and INT8, UINT8, ... collide with IDL 4 keywords.
+namespace point_field {
+inline constexpr std::uint8_t INT8 = 1;
+inline constexpr std::uint8_t UINT8 = 2;
+inline constexpr std::uint8_t INT16 = 3;
+inline constexpr std::uint8_t UINT16 = 4;
+inline constexpr std::uint8_t INT32 = 5;
+inline constexpr std::uint8_t UINT32 = 6;
+inline constexpr std::uint8_t FLOAT32 = 7;
+inline constexpr std::uint8_t FLOAT64 = 8;
+// Bytes of one element; 0 for a datatype PointField.msg does not define.
+std::size_t size_of(std::uint8_t datatype);
+}  // namespace point_field
+
+// A generated message that owns its strings and sequences: they are allocated with dds_alloc /
+// dds_string_dup (with _release set) and freed by dds_sample_free(DDS_FREE_CONTENTS) through
+// the type's descriptor, as Cyclone frees its own samples. Move-only.
+template <class Msg, const dds_topic_descriptor_t& Descriptor>
+class Owned {
+ public:
+  Owned() { std::memset(&msg_, 0, sizeof msg_); }
+  ~Owned() { dds_sample_free(&msg_, &Descriptor, DDS_FREE_CONTENTS); }
+  Owned(Owned&& other) noexcept {
+    std::memcpy(&msg_, &other.msg_, sizeof msg_);
+    std::memset(&other.msg_, 0, sizeof other.msg_);
+  }
+  Owned& operator=(Owned&& other) noexcept {
+    if (this != &other) {
+      dds_sample_free(&msg_, &Descriptor, DDS_FREE_CONTENTS);
+      std::memcpy(&msg_, &other.msg_, sizeof msg_);
+      std::memset(&other.msg_, 0, sizeof other.msg_);
+    }
+    return *this;
+  }
+  Owned(const Owned&) = delete;
+  Owned& operator=(const Owned&) = delete;
+
+  Msg& operator*() { return msg_; }
+  const Msg& operator*() const { return msg_; }
+  Msg* operator->() { return &msg_; }
+  const Msg* operator->() const { return &msg_; }
+
+ private:
+  Msg msg_;
+};
+
+using OwnedPointCloud2 = Owned<sensor_msgs_msg_dds__PointCloud2_, sensor_msgs_msg_dds__PointCloud2__desc>;
+using OwnedImage = Owned<sensor_msgs_msg_dds__Image_, sensor_msgs_msg_dds__Image__desc>;
+using OwnedCameraInfo = Owned<sensor_msgs_msg_dds__CameraInfo_, sensor_msgs_msg_dds__CameraInfo__desc>;
+using OwnedImu = Owned<sensor_msgs_msg_dds__Imu_, sensor_msgs_msg_dds__Imu__desc>;
+using OwnedJointState = Owned<sensor_msgs_msg_dds__JointState_, sensor_msgs_msg_dds__JointState__desc>;
+using OwnedOdometry = Owned<nav_msgs_msg_dds__Odometry_, nav_msgs_msg_dds__Odometry__desc>;
+using OwnedPoseStamped = Owned<geometry_msgs_msg_dds__PoseStamped_, geometry_msgs_msg_dds__PoseStamped__desc>;
+
+// Replaces an owned C string (frees the old one) with a dds_string_dup of `value`.
+void set_string(char*& field, const std::string& value);
+
+// Builds a message's sequences (tests, and the nav conversions can use them too): resizes to
+// `length` zeroed elements owned by the message (_release set), freeing what was there.
+template <class Seq>
+void resize_sequence(Seq& seq, std::uint32_t length) {
+  if (seq._release) dds_free(seq._buffer);
+  seq._buffer = nullptr;
+  seq._length = seq._maximum = 0;
+  seq._release = true;
+  if (length == 0) return;
+  const std::size_t bytes = sizeof(*seq._buffer) * length;
+  seq._buffer = static_cast<decltype(seq._buffer)>(dds_alloc(bytes));
+  if (!seq._buffer) throw Error("ros2: out of memory for a " + std::to_string(bytes) + "-byte sequence");
+  std::memset(seq._buffer, 0, bytes);
+  seq._length = seq._maximum = length;
+}
+
+// ---- time ----------------------------------------------------------------------------------
+//
+// plexus keeps stamps as double seconds; ROS as int32 sec + uint32 nanosec. From ROS to plexus
+// is sec + nanosec / 1e9, rounded once: near 1.7e9 s (today's epoch stamps) a double's spacing
+// is 2^-22 s ≈ 238 ns, so ROS → plexus → ROS does NOT return the nanoseconds in general
+// (conversions_sensor_test: Ros2Time.EpochStampsDoNotRoundTripThroughDouble). plexus → ROS →
+// plexus is exact for every stamp ≥ 2^23 s and for every double nearest to a whole number of
+// nanoseconds below (what file sources write). RosTimeMemory makes ROS → plexus → ROS exact
+// when the stage keeps the Time it received.
+using RosTime = builtin_interfaces_msg_dds__Time_;
+
+// Throws RefusedMessage for nanosec ≥ 1e9 (not a normalized Time).
+double seconds_from_ros(const RosTime& time);
+// The nearest nanosecond; throws plexus::Error for a non-finite, negative or ≥ 2^31 s stamp.
+RosTime ros_time_from_seconds(double seconds);
+
+// The ROS Times of the last `capacity` messages received, by the double they became, so a
+// sink publishing a value stamped with one of them republishes the exact Time.
+class RosTimeMemory {
+ public:
+  explicit RosTimeMemory(std::size_t capacity = 256) : capacity_(capacity) {}
+  // seconds_from_ros(time), remembered.
+  double remember(const RosTime& time);
+  // The remembered Time that became `seconds` (the latest when two became the same double),
+  // else ros_time_from_seconds(seconds).
+  RosTime to_ros(double seconds) const;
+
+ private:
+  std::size_t capacity_;
+  std::vector<std::pair<double, RosTime>> recent_;  // oldest first
+};
+
+// ---- frame ids -----------------------------------------------------------------------------
+
+// Frame names from one convention to another: exact names first, then suffixes (in order,
+// the first that matches), else the name unchanged. The default is ROS → plexus: map and
+// odom → world, "*_optical_frame" → camera.
+struct FrameMap {
+  std::vector<std::pair<std::string, std::string>> exact;   // (from, to)
+  std::vector<std::pair<std::string, std::string>> suffix;  // (ending, to)
+};
+FrameMap default_ros_to_plexus_frames();
+// From a parameter's entries "from:to", where a from "*ending" matches by suffix, e.g.
+// ["map:world", "odom:world", "*_optical_frame:camera"]. Throws ParamError(`param`, ...) for
+// an entry without ':' or with an empty side, or a name given twice.
+FrameMap parse_frame_map(const std::vector<std::string>& entries, const std::string& param);
+std::string map_frame_id(const FrameMap& map, const std::string& frame_id);
+
+// ---- sensor_msgs/PointCloud2 ↔ Cloud (+ Labels) --------------------------------------------
+
+struct CloudWithLabels {
+  Cloud cloud;
+  std::optional<Labels> labels;  // when the message has a "label" field
+};
+
+// Reads x, y, z (FLOAT32 or FLOAT64, by name, at any offset, in any order; other fields
+// ignored) and an integer "label" field, row by row with row_step (which may exceed
+// width × point_step). Organized messages (height > 1) stay width × height with their NaNs;
+// every point is kept (so labels stay aligned) and is_dense is recomputed from the points, not
+// trusted. Refused: big-endian, no x/y/z, x/y/z not float, an unknown datatype, a field beyond
+// point_step, row_step < width × point_step, data shorter than row_step × height, a
+// non-integer or negative label.
+CloudWithLabels cloud_from_ros(const sensor_msgs_msg_dds__PointCloud2_& msg);
+
+// Packed x, y, z FLOAT32 at offsets 0, 4, 8, point_step 12 (no padding: a quarter less on the
+// wire than PCL's 16 for a VGA frame; readers go by the field offsets), plus a UINT32 "label"
+// at 12 (point_step 16) when `labels` is given; width × height as the cloud (organized stays
+// organized), row_step = width × point_step, little endian, is_dense when every point is
+// finite. Throws plexus::Error when width × height is not the cloud's size or the labels'
+// count differs.
+OwnedPointCloud2 cloud_to_ros(const Cloud& cloud, const Labels* labels = nullptr);
+
+// ---- sensor_msgs/Image + CameraInfo ↔ DepthImage, ColorImage -------------------------------
+
+// Intrinsics from K (fx = K[0], fy = K[4], cx = K[2], cy = K[5]). Refused: non-positive or
+// non-finite focal lengths (an uncalibrated camera publishes K = 0), a CameraInfo size other
+// than the image's. Distortion (D) is not applied: plexus's model is a pinhole, so subscribe
+// to rectified images.
+PinholeIntrinsics intrinsics_from_ros(const sensor_msgs_msg_dds__CameraInfo_& info,
+                                      std::uint32_t image_width, std::uint32_t image_height);
+
+// 16UC1 (millimetres, REP 118: depth_scale 1000) or 32FC1 (metres); rows copied with `step`
+// (≥ width × pixel size). Refused: another encoding, is_bigendian = 1, step too small, data
+// shorter than step × height.
+DepthImage depth_from_ros(const sensor_msgs_msg_dds__Image_& image,
+                          const sensor_msgs_msg_dds__CameraInfo_& info);
+// rgb8 (swapped to BGR) or bgr8; refusals as for depth.
+ColorImage color_from_ros(const sensor_msgs_msg_dds__Image_& image,
+                          const sensor_msgs_msg_dds__CameraInfo_& info);
+
+struct OwnedImageWithInfo {
+  OwnedImage image;
+  OwnedCameraInfo info;  // plumb_bob, D = 0, K from the intrinsics, R = I, P = [K | 0]
+};
+// CV_16UC1 with depth_scale 1000 → 16UC1; CV_16UC1 at another scale → 32FC1 metres (ROS's
+// 16UC1 is millimetres by REP 118); CV_32FC1 → 32FC1. Throws plexus::Error for another type.
+OwnedImageWithInfo depth_to_ros(const DepthImage& depth);
+// bgr8 (plexus is BGR already). Throws plexus::Error unless CV_8UC3.
+OwnedImageWithInfo color_to_ros(const ColorImage& color);
+
+// ---- sensor_msgs/Imu, nav_msgs/Odometry, sensor_msgs/JointState ----------------------------
+
+// One sample (angular velocity, linear acceleration, stamp); from = to = its stamp (the stage
+// sets `from` to its previous tick when it batches). ImuSamples has no orientation or
+// covariances: those are dropped. Refused: a non-finite value.
+ImuSamples imu_from_ros(const sensor_msgs_msg_dds__Imu_& msg);
+
+// One sample with pose, twist and both covariances (6 × 6, row-major in ROS, same
+// x y z roll pitch yaw order); frame_id and child_frame_id from the message; from = to = the
+// stamp. Refused: a non-finite value, a quaternion whose norm is not within 1e-3 of 1.
+Odometry odometry_from_ros(const nav_msgs_msg_dds__Odometry_& msg);
+
+// Names and positions. plexus::JointState has no velocities or efforts: their lengths are
+// checked (0 or one per name) and their values dropped. Refused: positions not one per name,
+// a duplicate or empty name, a non-finite value.
+JointState joint_state_from_ros(const sensor_msgs_msg_dds__JointState_& msg);
+
+// ---- geometry_msgs/PoseStamped ↔ Pose ------------------------------------------------------
+
+// frame_id from the header; PoseStamped has no child frame, so `sensor_frame_id` gives it.
+// Covariance zero (unknown). Refused: non-finite values, a quaternion whose norm is not within
+// 1e-3 of 1 (it is normalized).
+Pose pose_from_ros(const geometry_msgs_msg_dds__PoseStamped_& msg,
+                   const std::string& sensor_frame_id);
+// Throws plexus::Error for an invalid pose (require_valid). The covariance and the child
+// frame are not carried (PoseStamped has neither).
+OwnedPoseStamped pose_to_ros(const Pose& pose);
+
+}  // namespace plexus::ros2
