@@ -28,7 +28,7 @@ idlc_generate(TARGET plexus_ros2_idl FILES ${ros2_idl_files}
 # The generated message code and the C++ layer over Cyclone (participant, topics, QoS, reader
 # and writer), one static library for the plugin and its tests; position independent since
 # the plugin is a shared module.
-add_library(plexus_ros2_dds STATIC dds.cpp dds_loopback.cpp conversions_sensor.cpp
+add_library(plexus_ros2_dds STATIC dds.cpp dds_loopback.cpp message.cpp conversions_sensor.cpp
             conversions_nav.cpp)
 target_link_libraries(plexus_ros2_dds PUBLIC plexus::plexus CycloneDDS::ddsc
                       PRIVATE plexus_ros2_idl)
@@ -45,5 +45,7 @@ if(PLEXUS_BUILD_TESTS)
   plexus_add_test(NAME conversions_sensor_test SOURCES conversions_sensor_test.cpp
                   LIBRARIES plexus_ros2_dds)
   plexus_add_test(NAME conversions_nav_test SOURCES conversions_nav_test.cpp
+                  LIBRARIES plexus_ros2_dds)
+  plexus_add_test(NAME conversions_both_test SOURCES conversions_both_test.cpp
                   LIBRARIES plexus_ros2_dds)
 endif()

@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <string>
-#include <type_traits>
 
 #include <Eigen/Geometry>
 
@@ -16,7 +16,6 @@
 namespace plexus::ros2 {
 namespace {
 
-using TimeMsg = builtin_interfaces_msg_dds__Time_;
 using HeaderMsg = std_msgs_msg_dds__Header_;
 using PoseMsg = geometry_msgs_msg_dds__Pose_;
 using QuaternionMsg = geometry_msgs_msg_dds__Quaternion_;
@@ -40,50 +39,16 @@ void require_finite(const Eigen::Vector3d& v, const std::string& message,
   for (int i = 0; i < 3; ++i) require_finite(v[i], message, field + "xyz"[i]);
 }
 
-// Seconds <-> builtin_interfaces/Time. A local stand-in: the sensor conversions' Time
-// conversion replaces it when both are merged.
-TimeMsg time_from_seconds(double seconds, const std::string& message) {
-  require_finite(seconds, message, "header.stamp");
-  const double whole = std::floor(seconds);
-  std::int64_t sec = static_cast<std::int64_t>(whole);
-  std::int64_t nanosec = std::llround((seconds - whole) * 1e9);
-  if (nanosec >= 1000000000) {
-    ++sec;
-    nanosec -= 1000000000;
-  }
-  if (sec < std::numeric_limits<std::int32_t>::min() ||
-      sec > std::numeric_limits<std::int32_t>::max())
-    fail(message, "header.stamp", "seconds outside builtin_interfaces/Time's int32 range");
-  TimeMsg t;
-  t.sec = static_cast<std::int32_t>(sec);
-  t.nanosec = static_cast<std::uint32_t>(nanosec);
-  return t;
-}
-
-double seconds_from_time(const TimeMsg& t, const std::string& message, const std::string& field) {
-  if (t.nanosec >= 1000000000u)
-    fail(message, field + ".nanosec", "expected < 1e9, got " + std::to_string(t.nanosec));
-  return static_cast<double>(t.sec) + static_cast<double>(t.nanosec) * 1e-9;
-}
-
-// Every string of a message sent here is dds_alloc'ed (never a NULL pointer) so that
-// dds_sample_free frees it and the serializer never sees a NULL.
-char* dup(const std::string& s) { return dds_string_dup(s.c_str()); }
-
 void fill_header(HeaderMsg& header, const std::string& frame_id, double stamp,
                  const std::string& message) {
-  header.stamp = time_from_seconds(stamp, message);
-  header.frame_id = dup(frame_id);
-}
-
-std::string frame_of(const HeaderMsg& header) {
-  return header.frame_id ? std::string(header.frame_id) : std::string();
+  header.stamp = ros_time_from_seconds(stamp, message + " header.stamp");
+  set_string(header.frame_id, frame_id);
 }
 
 void read_header(const HeaderMsg& header, std::string& frame_id, double& stamp,
                  const std::string& message) {
-  frame_id = frame_of(header);
-  stamp = seconds_from_time(header.stamp, message, "header.stamp");
+  frame_id = get_string(header.frame_id);
+  stamp = seconds_from_ros(header.stamp, message + " header.stamp");
 }
 
 QuaternionMsg quaternion_msg(const Eigen::Quaterniond& q) {
@@ -149,21 +114,22 @@ Eigen::Isometry3d isometry_from(const Eigen::Vector3d& translation, const Quater
   return iso;
 }
 
-// A zero Marker with every string allocated (empty), identity orientation, lifetime 0.
+// A zero Marker with every string allocated (empty: Cyclone's serializer must not meet a NULL
+// string), identity orientation, lifetime 0.
 void init_marker(MarkerMsg& m, const Obstacles& obstacles, const std::string& ns,
                  std::int32_t id, std::int32_t action) {
   std::memset(&m, 0, sizeof m);
   fill_header(m.header, obstacles.frame_id, obstacles.stamp, "visualization_msgs/MarkerArray");
-  m.ns = dup(ns);
+  set_string(m.ns, ns);
   m.id = id;
   m.action = action;
   m.pose.orientation.w = 1.0;
-  m.texture_resource = dup("");
-  m.texture.header.frame_id = dup("");
-  m.texture.format = dup("");
-  m.text = dup("");
-  m.mesh_resource = dup("");
-  m.mesh_file.filename = dup("");
+  set_string(m.texture_resource, "");
+  set_string(m.texture.header.frame_id, "");
+  set_string(m.texture.format, "");
+  set_string(m.text, "");
+  set_string(m.mesh_resource, "");
+  set_string(m.mesh_file.filename, "");
 }
 
 void set_color(MarkerMsg& m, const MarkerColor& c) { m.color = {c.r, c.g, c.b, c.a}; }
@@ -195,18 +161,6 @@ void check_radius(double radius, const std::string& field) {
   require_finite(radius, "visualization_msgs/MarkerArray", field);
   if (radius < 0.0)
     fail("visualization_msgs/MarkerArray", field, "expected a radius >= 0");
-}
-
-template <class Seq>
-void alloc_sequence(Seq& seq, std::size_t n) {
-  seq._maximum = static_cast<std::uint32_t>(n);
-  seq._length = static_cast<std::uint32_t>(n);
-  seq._release = true;
-  seq._buffer = nullptr;
-  if (n == 0) return;
-  using Element = std::remove_pointer_t<decltype(seq._buffer)>;
-  seq._buffer = static_cast<Element*>(dds_alloc(n * sizeof(Element)));
-  std::memset(seq._buffer, 0, n * sizeof(Element));
 }
 
 }  // namespace
@@ -245,7 +199,7 @@ Owned<visualization_msgs_msg_dds__MarkerArray_> MarkerTracker::update(const Obst
     }
     adds += o.point_ssvs.size() + 3 * o.line_ssvs.size();
   }
-  time_from_seconds(obstacles.stamp, message);
+  ros_time_from_seconds(obstacles.stamp, message + " header.stamp");
 
   std::set<std::int32_t> ids;
   for (const Obstacle& o : obstacles.objects) {
@@ -263,7 +217,7 @@ Owned<visualization_msgs_msg_dds__MarkerArray_> MarkerTracker::update(const Obst
     if (!ids.count(id)) deletes.push_back(id);
 
   Owned<visualization_msgs_msg_dds__MarkerArray_> out;
-  alloc_sequence(out->markers, adds + deletes.size());
+  resize_sequence(out->markers, adds + deletes.size());
   MarkerMsg* m = out->markers._buffer;
   for (const Obstacle& o : obstacles.objects) {
     const MarkerColor& color = o.state == ObstacleState::real ? style_.real : style_.phantom;
@@ -329,7 +283,7 @@ Owned<nav_msgs_msg_dds__OccupancyGrid_> to_ros(const OccupancyGrid& grid) {
   out->info.height = static_cast<std::uint32_t>(grid.height);
   out->info.origin.position = {grid.origin_x, grid.origin_y, 0.0};
   out->info.origin.orientation.w = 1.0;
-  alloc_sequence(out->data, cells);
+  resize_sequence(out->data, cells);
   if (cells) std::memcpy(out->data._buffer, grid.cells.data(), cells);
   return out;
 }
@@ -380,11 +334,11 @@ Owned<nav_msgs_msg_dds__Path_> to_ros(const Path& path) {
   const std::string message = "nav_msgs/Path (from plexus Path)";
   Owned<nav_msgs_msg_dds__Path_> out;
   fill_header(out->header, path.frame_id, path.stamp, message);
-  alloc_sequence(out->poses, path.poses.size());
+  resize_sequence(out->poses, path.poses.size());
   for (std::size_t i = 0; i < path.poses.size(); ++i) {
     geometry_msgs_msg_dds__PoseStamped_& p = out->poses._buffer[i];
     p.header.stamp = out->header.stamp;
-    p.header.frame_id = dup(path.frame_id);
+    set_string(p.header.frame_id, path.frame_id);
     p.pose = planar_pose_msg(path.poses[i], message, "poses[" + std::to_string(i) + "]");
   }
   return out;
@@ -398,7 +352,7 @@ Path from_ros(const nav_msgs_msg_dds__Path_& msg) {
   path.poses.reserve(msg.poses._length);
   for (std::uint32_t i = 0; i < msg.poses._length; ++i) {
     const std::string field = "poses[" + std::to_string(i) + "]";
-    const std::string frame = frame_of(msg.poses._buffer[i].header);
+    const std::string frame = get_string(msg.poses._buffer[i].header.frame_id);
     if (!frame.empty() && frame != path.frame_id)
       fail(message, field + ".header.frame_id",
            "'" + frame + "' differs from the path's '" + path.frame_id +
@@ -448,7 +402,7 @@ void fill_transform(geometry_msgs_msg_dds__TransformStamped_& t, const Pose& pos
   if (pose.frame_id.empty())
     fail(message, "header.frame_id", "the pose has no frame_id (tf needs a parent frame)");
   fill_header(t.header, pose.frame_id, pose.stamp, message);
-  t.child_frame_id = dup(pose.sensor_frame_id);
+  set_string(t.child_frame_id, pose.sensor_frame_id);
   const Eigen::Vector3d& p = pose.world_from_sensor.translation();
   t.transform.translation = {p.x(), p.y(), p.z()};
   t.transform.rotation = quaternion_msg(Eigen::Quaterniond(pose.world_from_sensor.rotation()));
@@ -461,7 +415,7 @@ Pose pose_from_transform(const geometry_msgs_msg_dds__TransformStamped_& msg,
   pose.world_from_sensor = isometry_from({tr.x, tr.y, tr.z}, msg.transform.rotation, message,
                                          "transform.translation", "transform.rotation");
   read_header(msg.header, pose.frame_id, pose.stamp, message);
-  pose.sensor_frame_id = msg.child_frame_id ? msg.child_frame_id : "";
+  pose.sensor_frame_id = get_string(msg.child_frame_id);
   return pose;
 }
 
@@ -479,7 +433,7 @@ Pose from_ros(const geometry_msgs_msg_dds__TransformStamped_& msg) {
 
 Owned<tf2_msgs_msg_dds__TFMessage_> to_tf_message(const std::vector<Pose>& poses) {
   Owned<tf2_msgs_msg_dds__TFMessage_> out;
-  alloc_sequence(out->transforms, poses.size());
+  resize_sequence(out->transforms, poses.size());
   for (std::size_t i = 0; i < poses.size(); ++i)
     fill_transform(out->transforms._buffer[i], poses[i],
                    "tf2_msgs/TFMessage transforms[" + std::to_string(i) + "] (from plexus Pose)");
@@ -493,8 +447,8 @@ std::optional<Pose> find_transform(const tf2_msgs_msg_dds__TFMessage_& msg,
     fail("tf2_msgs/TFMessage", "transforms", "no buffer");
   for (std::uint32_t i = 0; i < msg.transforms._length; ++i) {
     const auto& t = msg.transforms._buffer[i];
-    const std::string from = frame_of(t.header);
-    const std::string to = t.child_frame_id ? t.child_frame_id : "";
+    const std::string from = get_string(t.header.frame_id);
+    const std::string to = get_string(t.child_frame_id);
     const bool direct = from == parent && to == child;
     const bool inverse = from == child && to == parent;
     if (!direct && !inverse) continue;

@@ -10,79 +10,29 @@
 //   plexus::ros2::Owned<nav_msgs_msg_dds__OccupancyGrid_> map = plexus::ros2::to_ros(grid);
 //   plexus::OccupancyGrid back = plexus::ros2::from_ros(*map);
 //
-// Pure functions, no DDS traffic. A message built here is an Owned<Msg>: its strings and
-// sequence buffers are dds_alloc'ed and freed by dds_sample_free(DDS_FREE_CONTENTS) when the
-// holder dies, as the descriptors idlc generated say. Frame ids pass unchanged (the ROS <-> plexus
-// frame-id mapping is the stages' job). Bad input — a NaN, a zero quaternion, grid data of the
-// wrong length — is a plexus::Error naming the message and the field.
+// Pure functions, no DDS traffic. A message built here is an Owned<Msg> (message.hpp, shared
+// with conversions_sensor.hpp): its strings and sequence buffers are dds_alloc'ed and freed by
+// dds_sample_free(DDS_FREE_CONTENTS) when the holder dies, as the descriptors idlc generated
+// say. Stamps go through message.hpp's seconds_from_ros / ros_time_from_seconds. Frame ids
+// pass unchanged (the ROS <-> plexus frame-id mapping is the stages' job). Bad input — a NaN, a
+// zero quaternion, grid data of the wrong length — is a plexus::Error naming the message and the field; a bad stamp in a received
+// message is a RefusedMessage (nanosec >= 1e9), and a stamp ROS cannot carry (negative, NaN,
+// >= 2^31 s) a plexus::Error, both naming the message and header.stamp.
 #pragma once
 
 #include <cstdint>
-#include <cstring>
 #include <optional>
 #include <set>
 #include <string>
-#include <utility>
 #include <vector>
 
-#include <dds/dds.h>
-
-#include "geometry_msgs/msg/PoseStamped.h"
-#include "geometry_msgs/msg/PoseWithCovarianceStamped.h"
-#include "geometry_msgs/msg/TransformStamped.h"
-#include "geometry_msgs/msg/Twist.h"
-#include "nav_msgs/msg/OccupancyGrid.h"
-#include "nav_msgs/msg/Path.h"
+#include "message.hpp"
 #include "plexus/types/navigation.hpp"
 #include "plexus/types/obstacles.hpp"
 #include "plexus/types/occupancy_grid.hpp"
 #include "plexus/types/pose.hpp"
-#include "tf2_msgs/msg/TFMessage.h"
-#include "visualization_msgs/msg/MarkerArray.h"
 
 namespace plexus::ros2 {
-
-// The idlc descriptor of each message type held in an Owned<Msg>.
-template <class Msg>
-struct MessageDescriptor;
-#define PLEXUS_ROS2_MESSAGE_DESCRIPTOR(Msg)                                   \
-  template <>                                                                 \
-  struct MessageDescriptor<Msg> {                                             \
-    static const dds_topic_descriptor_t& get() { return Msg##_desc; }         \
-  };
-PLEXUS_ROS2_MESSAGE_DESCRIPTOR(visualization_msgs_msg_dds__MarkerArray_)
-PLEXUS_ROS2_MESSAGE_DESCRIPTOR(nav_msgs_msg_dds__OccupancyGrid_)
-PLEXUS_ROS2_MESSAGE_DESCRIPTOR(nav_msgs_msg_dds__Path_)
-PLEXUS_ROS2_MESSAGE_DESCRIPTOR(geometry_msgs_msg_dds__Twist_)
-PLEXUS_ROS2_MESSAGE_DESCRIPTOR(geometry_msgs_msg_dds__TransformStamped_)
-PLEXUS_ROS2_MESSAGE_DESCRIPTOR(geometry_msgs_msg_dds__PoseStamped_)
-PLEXUS_ROS2_MESSAGE_DESCRIPTOR(geometry_msgs_msg_dds__PoseWithCovarianceStamped_)
-PLEXUS_ROS2_MESSAGE_DESCRIPTOR(tf2_msgs_msg_dds__TFMessage_)
-#undef PLEXUS_ROS2_MESSAGE_DESCRIPTOR
-
-// A generated C message that owns its strings and sequence buffers (all dds_alloc'ed, every
-// sequence with _release = true), freed with the type's descriptor on destruction. Move only.
-template <class Msg>
-class Owned {
- public:
-  Owned() { std::memset(&msg_, 0, sizeof msg_); }
-  ~Owned() { dds_sample_free(&msg_, &MessageDescriptor<Msg>::get(), DDS_FREE_CONTENTS); }
-  Owned(Owned&& other) noexcept : Owned() { std::swap(msg_, other.msg_); }
-  Owned& operator=(Owned&& other) noexcept {
-    std::swap(msg_, other.msg_);
-    return *this;
-  }
-  Owned(const Owned&) = delete;
-  Owned& operator=(const Owned&) = delete;
-
-  Msg& operator*() { return msg_; }
-  const Msg& operator*() const { return msg_; }
-  Msg* operator->() { return &msg_; }
-  const Msg* operator->() const { return &msg_; }
-
- private:
-  Msg msg_;
-};
 
 // ---- Obstacles -> MarkerArray ----------------------------------------------------------------
 

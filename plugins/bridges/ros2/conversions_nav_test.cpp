@@ -509,7 +509,7 @@ TEST(Ros2Nav, StampsCarryAndBadStampsAreErrors) {
   EXPECT_EQ(msg->header.stamp.sec, 3);
   EXPECT_EQ(msg->header.stamp.nanosec, 0u);
   msg->header.stamp.nanosec = 1000000000u;
-  expect_error_naming([&] { goal_from_ros(*msg); }, {"header.stamp.nanosec"});
+  expect_error_naming([&] { goal_from_ros(*msg); }, {"header.stamp", "nanosec 1000000000"});
   goal.stamp = 1e12;
   expect_error_naming([&] { to_goal_pose(goal); }, {"header.stamp", "int32"});
 }

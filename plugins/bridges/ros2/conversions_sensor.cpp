@@ -26,8 +26,6 @@ std::size_t size_of(std::uint8_t datatype) {
 
 namespace {
 
-std::string str(const char* s) { return s ? std::string(s) : std::string(); }
-
 void require_finite(double value, const char* type, const std::string& what) {
   if (!std::isfinite(value))
     throw RefusedMessage(std::string(type) + ": " + what + " is " + std::to_string(value) +
@@ -96,50 +94,6 @@ struct FieldLayout {
 
 }  // namespace
 
-// ---- time -----------------------------------------------------------------------------------
-
-double seconds_from_ros(const RosTime& time) {
-  if (time.nanosec >= 1000000000u)
-    throw RefusedMessage("builtin_interfaces/Time: nanosec " + std::to_string(time.nanosec) +
-                         " is not below 1e9");
-  // One rounding only: nanosec / 1e9 is correctly rounded, then the sum.
-  return static_cast<double>(time.sec) + static_cast<double>(time.nanosec) / 1e9;
-}
-
-RosTime ros_time_from_seconds(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0.0 ||
-      seconds >= static_cast<double>(std::numeric_limits<std::int32_t>::max()) + 1.0)
-    throw Error("ros2: stamp " + std::to_string(seconds) +
-                " s cannot be a builtin_interfaces/Time (int32 sec, 0 .. 2^31 s)");
-  double whole = std::floor(seconds);
-  // seconds - whole is exact (both are doubles of the same binade or the fraction is smaller).
-  auto nanosec = static_cast<std::int64_t>(std::llround((seconds - whole) * 1e9));
-  if (nanosec >= 1000000000) {
-    whole += 1.0;
-    nanosec -= 1000000000;
-  }
-  if (whole > static_cast<double>(std::numeric_limits<std::int32_t>::max()))
-    throw Error("ros2: stamp " + std::to_string(seconds) + " s rounds past 2^31 s");
-  RosTime time;
-  time.sec = static_cast<std::int32_t>(whole);
-  time.nanosec = static_cast<std::uint32_t>(nanosec);
-  return time;
-}
-
-double RosTimeMemory::remember(const RosTime& time) {
-  const double seconds = seconds_from_ros(time);
-  if (capacity_ == 0) return seconds;
-  if (recent_.size() == capacity_) recent_.erase(recent_.begin());
-  recent_.emplace_back(seconds, time);
-  return seconds;
-}
-
-RosTime RosTimeMemory::to_ros(double seconds) const {
-  for (auto it = recent_.rbegin(); it != recent_.rend(); ++it)
-    if (it->first == seconds) return it->second;
-  return ros_time_from_seconds(seconds);
-}
-
 // ---- frame ids ------------------------------------------------------------------------------
 
 FrameMap default_ros_to_plexus_frames() {
@@ -178,12 +132,6 @@ std::string map_frame_id(const FrameMap& map, const std::string& frame_id) {
   return frame_id;
 }
 
-void set_string(char*& field, const std::string& value) {
-  dds_free(field);
-  field = dds_string_dup(value.c_str());
-  if (!field) throw Error("ros2: out of memory for a string");
-}
-
 // ---- PointCloud2 ----------------------------------------------------------------------------
 
 CloudWithLabels cloud_from_ros(const sensor_msgs_msg_dds__PointCloud2_& msg) {
@@ -196,7 +144,7 @@ CloudWithLabels cloud_from_ros(const sensor_msgs_msg_dds__PointCloud2_& msg) {
   static const char* axis[3] = {"x", "y", "z"};
   for (std::uint32_t i = 0; i < msg.fields._length; ++i) {
     const auto& field = msg.fields._buffer[i];
-    const std::string name = str(field.name);
+    const std::string name = get_string(field.name);
     const std::size_t size = point_field::size_of(field.datatype);
     if (size == 0)
       throw refuse("field '" + name + "' has datatype " + std::to_string(field.datatype) +
@@ -236,7 +184,7 @@ CloudWithLabels cloud_from_ros(const sensor_msgs_msg_dds__PointCloud2_& msg) {
 
   CloudWithLabels out;
   Cloud& cloud = out.cloud;
-  cloud.frame_id = str(msg.header.frame_id);
+  cloud.frame_id = get_string(msg.header.frame_id);
   cloud.stamp = seconds_from_ros(msg.header.stamp);
   cloud.points.resize(width * height);
   cloud.points.width = static_cast<std::uint32_t>(width);
@@ -326,7 +274,7 @@ constexpr const char* kImageType = "sensor_msgs/Image";
 // Copies the image rows (step may exceed width × pixel size) into a new Mat of `cv_type`.
 cv::Mat mat_from_ros(const sensor_msgs_msg_dds__Image_& image, int cv_type) {
   auto refuse = [](const std::string& why) { return RefusedMessage(std::string(kImageType) + ": " + why); };
-  const std::string encoding = str(image.encoding);
+  const std::string encoding = get_string(image.encoding);
   const std::size_t pixel = CV_ELEM_SIZE(cv_type);
   if (image.is_bigendian && CV_ELEM_SIZE1(cv_type) > 1)
     throw refuse("is_bigendian = 1 for " + encoding + "; only little-endian data is read");
@@ -402,7 +350,7 @@ PinholeIntrinsics intrinsics_from_ros(const sensor_msgs_msg_dds__CameraInfo_& in
 
 DepthImage depth_from_ros(const sensor_msgs_msg_dds__Image_& image,
                           const sensor_msgs_msg_dds__CameraInfo_& info) {
-  const std::string encoding = str(image.encoding);
+  const std::string encoding = get_string(image.encoding);
   DepthImage depth;
   if (encoding == "16UC1") {
     depth.depth = mat_from_ros(image, CV_16UC1);
@@ -414,14 +362,14 @@ DepthImage depth_from_ros(const sensor_msgs_msg_dds__Image_& image,
                          "', expected 16UC1 (mm) or 32FC1 (m)");
   }
   depth.intrinsics = intrinsics_from_ros(info, image.width, image.height);
-  depth.frame_id = str(image.header.frame_id);
+  depth.frame_id = get_string(image.header.frame_id);
   depth.stamp = seconds_from_ros(image.header.stamp);
   return depth;
 }
 
 ColorImage color_from_ros(const sensor_msgs_msg_dds__Image_& image,
                           const sensor_msgs_msg_dds__CameraInfo_& info) {
-  const std::string encoding = str(image.encoding);
+  const std::string encoding = get_string(image.encoding);
   if (encoding != "rgb8" && encoding != "bgr8")
     throw RefusedMessage(std::string(kImageType) + ": colour encoding '" + encoding +
                          "', expected rgb8 or bgr8");
@@ -435,7 +383,7 @@ ColorImage color_from_ros(const sensor_msgs_msg_dds__Image_& image,
     color.image = bgr;
   }
   color.intrinsics = intrinsics_from_ros(info, image.width, image.height);
-  color.frame_id = str(image.header.frame_id);
+  color.frame_id = get_string(image.header.frame_id);
   color.stamp = seconds_from_ros(image.header.stamp);
   return color;
 }
@@ -470,7 +418,7 @@ ImuSamples imu_from_ros(const sensor_msgs_msg_dds__Imu_& msg) {
   ImuSamples out;
   out.samples.push_back(sample);
   out.from = out.to = sample.stamp;
-  out.frame_id = str(msg.header.frame_id);
+  out.frame_id = get_string(msg.header.frame_id);
   return out;
 }
 
@@ -488,8 +436,8 @@ Odometry odometry_from_ros(const nav_msgs_msg_dds__Odometry_& msg) {
   Odometry out;
   out.samples.push_back(sample);
   out.from = out.to = sample.stamp;
-  out.frame_id = str(msg.header.frame_id);
-  out.child_frame_id = str(msg.child_frame_id);
+  out.frame_id = get_string(msg.header.frame_id);
+  out.child_frame_id = get_string(msg.child_frame_id);
   return out;
 }
 
@@ -509,7 +457,7 @@ JointState joint_state_from_ros(const sensor_msgs_msg_dds__JointState_& msg) {
   out.stamp = seconds_from_ros(msg.header.stamp);
   std::set<std::string> seen;
   for (std::uint32_t i = 0; i < n; ++i) {
-    const std::string name = str(msg.name._buffer[i]);
+    const std::string name = get_string(msg.name._buffer[i]);
     if (name.empty()) throw RefusedMessage(std::string(type) + ": name[" + std::to_string(i) + "] is empty");
     if (!seen.insert(name).second)
       throw RefusedMessage(std::string(type) + ": joint '" + name + "' appears twice");
@@ -528,7 +476,7 @@ Pose pose_from_ros(const geometry_msgs_msg_dds__PoseStamped_& msg,
                    const std::string& sensor_frame_id) {
   Pose pose;
   pose.world_from_sensor = isometry_from_ros(msg.pose, "geometry_msgs/PoseStamped");
-  pose.frame_id = str(msg.header.frame_id);
+  pose.frame_id = get_string(msg.header.frame_id);
   pose.sensor_frame_id = sensor_frame_id;
   pose.stamp = seconds_from_ros(msg.header.stamp);
   return pose;

@@ -21,21 +21,19 @@
 //
 // Frame ids are copied verbatim both ways; map them with map_frame_id (a table the stage's
 // parameter gives), so one conversion serves every robot's frame naming.
+//
+// RefusedMessage, the Owned<Msg> holders (OwnedPointCloud2, OwnedImage, ...), set_string,
+// resize_sequence and the stamp conversion (seconds_from_ros, ros_time_from_seconds,
+// RosTimeMemory) are in message.hpp, shared with conversions_nav.hpp.
 #pragma once
 
 #include <cstdint>
-#include <cstring>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <dds/dds.h>
-
-#include "builtin_interfaces/msg/Time.h"
-#include "geometry_msgs/msg/PoseStamped.h"
-#include "nav_msgs/msg/Odometry.h"
-#include "plexus/error.hpp"
+#include "message.hpp"
 #include "plexus/types/cloud.hpp"
 #include "plexus/types/images.hpp"
 #include "plexus/types/imu.hpp"
@@ -43,19 +41,8 @@
 #include "plexus/types/odometry.hpp"
 #include "plexus/types/pose.hpp"
 #include "plexus/types/robot.hpp"
-#include "sensor_msgs/msg/CameraInfo.h"
-#include "sensor_msgs/msg/Image.h"
-#include "sensor_msgs/msg/Imu.h"
-#include "sensor_msgs/msg/JointState.h"
-#include "sensor_msgs/msg/PointCloud2.h"
 
 namespace plexus::ros2 {
-
-// A ROS message that cannot be converted; the source stage counts it as dropped.
-class RefusedMessage : public Error {
- public:
-  using Error::Error;
-};
 
 // sensor_msgs/PointField's datatype constants (PointField.msg). They are not in the IDL: idlc
 // compares identifiers case-insensitively and INT8, UINT8, ... collide with IDL 4 keywords.
@@ -71,97 +58,6 @@ inline constexpr std::uint8_t FLOAT64 = 8;
 // Bytes of one element; 0 for a datatype PointField.msg does not define.
 std::size_t size_of(std::uint8_t datatype);
 }  // namespace point_field
-
-// A generated message that owns its strings and sequences: they are allocated with dds_alloc /
-// dds_string_dup (with _release set) and freed by dds_sample_free(DDS_FREE_CONTENTS) through
-// the type's descriptor, as Cyclone frees its own samples. Move-only.
-template <class Msg, const dds_topic_descriptor_t& Descriptor>
-class Owned {
- public:
-  Owned() { std::memset(&msg_, 0, sizeof msg_); }
-  ~Owned() { dds_sample_free(&msg_, &Descriptor, DDS_FREE_CONTENTS); }
-  Owned(Owned&& other) noexcept {
-    std::memcpy(&msg_, &other.msg_, sizeof msg_);
-    std::memset(&other.msg_, 0, sizeof other.msg_);
-  }
-  Owned& operator=(Owned&& other) noexcept {
-    if (this != &other) {
-      dds_sample_free(&msg_, &Descriptor, DDS_FREE_CONTENTS);
-      std::memcpy(&msg_, &other.msg_, sizeof msg_);
-      std::memset(&other.msg_, 0, sizeof other.msg_);
-    }
-    return *this;
-  }
-  Owned(const Owned&) = delete;
-  Owned& operator=(const Owned&) = delete;
-
-  Msg& operator*() { return msg_; }
-  const Msg& operator*() const { return msg_; }
-  Msg* operator->() { return &msg_; }
-  const Msg* operator->() const { return &msg_; }
-
- private:
-  Msg msg_;
-};
-
-using OwnedPointCloud2 = Owned<sensor_msgs_msg_dds__PointCloud2_, sensor_msgs_msg_dds__PointCloud2__desc>;
-using OwnedImage = Owned<sensor_msgs_msg_dds__Image_, sensor_msgs_msg_dds__Image__desc>;
-using OwnedCameraInfo = Owned<sensor_msgs_msg_dds__CameraInfo_, sensor_msgs_msg_dds__CameraInfo__desc>;
-using OwnedImu = Owned<sensor_msgs_msg_dds__Imu_, sensor_msgs_msg_dds__Imu__desc>;
-using OwnedJointState = Owned<sensor_msgs_msg_dds__JointState_, sensor_msgs_msg_dds__JointState__desc>;
-using OwnedOdometry = Owned<nav_msgs_msg_dds__Odometry_, nav_msgs_msg_dds__Odometry__desc>;
-using OwnedPoseStamped = Owned<geometry_msgs_msg_dds__PoseStamped_, geometry_msgs_msg_dds__PoseStamped__desc>;
-
-// Replaces an owned C string (frees the old one) with a dds_string_dup of `value`.
-void set_string(char*& field, const std::string& value);
-
-// Builds a message's sequences (tests, and the nav conversions can use them too): resizes to
-// `length` zeroed elements owned by the message (_release set), freeing what was there.
-template <class Seq>
-void resize_sequence(Seq& seq, std::uint32_t length) {
-  if (seq._release) dds_free(seq._buffer);
-  seq._buffer = nullptr;
-  seq._length = seq._maximum = 0;
-  seq._release = true;
-  if (length == 0) return;
-  const std::size_t bytes = sizeof(*seq._buffer) * length;
-  seq._buffer = static_cast<decltype(seq._buffer)>(dds_alloc(bytes));
-  if (!seq._buffer) throw Error("ros2: out of memory for a " + std::to_string(bytes) + "-byte sequence");
-  std::memset(seq._buffer, 0, bytes);
-  seq._length = seq._maximum = length;
-}
-
-// ---- time ----------------------------------------------------------------------------------
-//
-// plexus keeps stamps as double seconds; ROS as int32 sec + uint32 nanosec. From ROS to plexus
-// is sec + nanosec / 1e9, rounded once: near 1.7e9 s (today's epoch stamps) a double's spacing
-// is 2^-22 s ≈ 238 ns, so ROS → plexus → ROS does NOT return the nanoseconds in general
-// (conversions_sensor_test: Ros2Time.EpochStampsDoNotRoundTripThroughDouble). plexus → ROS →
-// plexus is exact for every stamp ≥ 2^23 s and for every double nearest to a whole number of
-// nanoseconds below (what file sources write). RosTimeMemory makes ROS → plexus → ROS exact
-// when the stage keeps the Time it received.
-using RosTime = builtin_interfaces_msg_dds__Time_;
-
-// Throws RefusedMessage for nanosec ≥ 1e9 (not a normalized Time).
-double seconds_from_ros(const RosTime& time);
-// The nearest nanosecond; throws plexus::Error for a non-finite, negative or ≥ 2^31 s stamp.
-RosTime ros_time_from_seconds(double seconds);
-
-// The ROS Times of the last `capacity` messages received, by the double they became, so a
-// sink publishing a value stamped with one of them republishes the exact Time.
-class RosTimeMemory {
- public:
-  explicit RosTimeMemory(std::size_t capacity = 256) : capacity_(capacity) {}
-  // seconds_from_ros(time), remembered.
-  double remember(const RosTime& time);
-  // The remembered Time that became `seconds` (the latest when two became the same double),
-  // else ros_time_from_seconds(seconds).
-  RosTime to_ros(double seconds) const;
-
- private:
-  std::size_t capacity_;
-  std::vector<std::pair<double, RosTime>> recent_;  // oldest first
-};
 
 // ---- frame ids -----------------------------------------------------------------------------
 
