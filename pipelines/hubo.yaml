@@ -91,7 +91,11 @@ stages:
   approach:
     use: astar_grid
     inputs: { grid: map.grid, goal: mission.goal, start: robot.pose }
-    params: { motion_model: heading_lattice, turn_cost: 0.3, cost_weight: 1.0 }
+    # Unknown cells passable (Nav2's allow_unknown): from the start, the cells behind the boxes
+    # are unseen, and a vehicle turned 10 deg leaves no path through seen cells (a held-out
+    # seed failed "no path"); the plan is redone when the growing map blocks it.
+    params: { motion_model: heading_lattice, turn_cost: 0.3, cost_weight: 1.0,
+              unknown_passable: true }
 
   dock:
     use: docking
