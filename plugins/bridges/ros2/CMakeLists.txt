@@ -49,3 +49,9 @@ if(PLEXUS_BUILD_TESTS)
   plexus_add_test(NAME conversions_both_test SOURCES conversions_both_test.cpp
                   LIBRARIES plexus_ros2_dds)
 endif()
+
+# The stages (ros2_topic_in, ros2_<kind>_out): the plugin module over the same library.
+plexus_add_plugin(NAME ros2 SOURCES ros2_stages.cpp LIBRARIES plexus_ros2_dds)
+if(PLEXUS_BUILD_TESTS)
+  plexus_add_test(NAME ros2_stages_test SOURCES ros2_stages_test.cpp LIBRARIES plexus_ros2_dds)
+endif()
