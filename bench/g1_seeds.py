@@ -18,18 +18,9 @@ import sys
 import tempfile
 from pathlib import Path
 
+from seed_runs import parse_args
+
 ROOT = Path(__file__).resolve().parent.parent
-
-
-def seeds_of(text):
-    out = []
-    for part in text.split(","):
-        if "-" in part:
-            a, b = part.split("-")
-            out += list(range(int(a), int(b) + 1))
-        elif part:
-            out.append(int(part))
-    return out
 
 
 def run(seed, extra, work):
@@ -62,15 +53,7 @@ def run(seed, extra, work):
 
 
 def main(argv):
-    seeds, tuned, extra = list(range(1, 21)), {1}, []
-    i = 0
-    while i < len(argv):
-        if argv[i] == "--seeds":
-            seeds = seeds_of(argv[i + 1]); i += 2
-        elif argv[i] == "--tuned":
-            tuned = set(seeds_of(argv[i + 1])); i += 2
-        else:
-            extra.append(argv[i]); i += 1
+    seeds, tuned, extra = parse_args(argv, range(1, 21))
     head = ("seed reached all contacts clearance_m time_s length_m ekf_m ekf_deg odom_m "
             "odom_deg visual_m visual_deg tick_ms")
     print(head)

@@ -19,20 +19,11 @@ import sys
 import tempfile
 from pathlib import Path
 
+from seed_runs import parse_args
+
 ROOT = Path(__file__).resolve().parent.parent
 BOXES = [(1.6, -0.1, 20.0, 0.4, 0.4, 0.5), (2.3, 0.9, 0.0, 0.5, 0.3, 0.8),
          (2.4, -1.1, 45.0, 0.3, 0.3, 0.3)]
-
-
-def seeds_of(text):
-    out = []
-    for part in text.split(","):
-        if "-" in part:
-            a, b = part.split("-")
-            out += list(range(int(a), int(b) + 1))
-        elif part:
-            out.append(int(part))
-    return out
 
 
 def scene_of(seed):
@@ -77,11 +68,7 @@ def run(seed, extra, work):
 
 
 def main():
-    args = sys.argv[1:]
-    seeds, tuned = seeds_of("1-11"), seeds_of("1")
-    while args and args[0] in ("--seeds", "--tuned"):
-        (seeds if args[0] == "--seeds" else tuned)[:] = seeds_of(args[1])
-        args = args[2:]
+    seeds, tuned, args = parse_args(sys.argv[1:], range(1, 12))
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for s in seeds:
