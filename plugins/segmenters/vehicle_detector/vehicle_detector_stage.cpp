@@ -178,7 +178,9 @@ class VehicleDetectorStage final : public plexus::Stage {
                    .doc("0: every frame's own detection. N > 0: the vehicle does not move (the "
                         "cloud must be in the fixed frame `world`): `vehicle` and the split use "
                         "the median of the last N detections whose near side was refined (of "
-                        "every found one while none was), also on frames without a detection"))
+                        "every found one while none was), also on frames without a detection; "
+                        "once N refined detections are in, the pose is fixed and the search "
+                        "stops (counted held_frames)"))
         .check(plexus::check_by_throwing([](const plexus::Params& p) { read_options(p); }))
         .build();
   }
@@ -207,8 +209,14 @@ class VehicleDetectorStage final : public plexus::Stage {
       }
       viewpoint = robot->world_from_sensor.translation().head<2>();
     }
-    VehicleDetection d = detect_vehicle(cloud->points, options_,
-                                        ground ? &ground->points : nullptr, &viewpoint);
+    // A held vehicle whose window of refined detections is full is fixed: it does not move,
+    // so searching again would only cost the frame its 9 ms.
+    const bool fixed = hold_window_ > 0 && hold_->refined() >= hold_window_;
+    VehicleDetection d;
+    if (fixed)
+      d.why = "held: fixed after " + std::to_string(hold_window_) + " refined detections";
+    else
+      d = detect_vehicle(cloud->points, options_, ground ? &ground->points : nullptr, &viewpoint);
     d.frame_id = cloud->frame_id;
     d.stamp = cloud->stamp;
     plexus::Cloud vehicle_cloud, others;
@@ -224,6 +232,8 @@ class VehicleDetectorStage final : public plexus::Stage {
       results.record("yaw_deg", d.yaw / kDeg);
       results.record("side_points", double(d.side_points));
       if (options_.refine_side && !d.side_refined) results.count("side_fallback");
+    } else if (fixed) {
+      results.count("held_frames");
     } else {
       results.count("not_found");
     }

@@ -554,6 +554,21 @@ TEST(VehicleDetectorStage, HoldKeepsTheVehicleOnFramesWithoutADetectionInTheWorl
   ASSERT_TRUE(stage.has_output("vehicle"));
   EXPECT_EQ(stage.output<plexus::Pose>("vehicle")->world_from_sensor.translation(), first);
   EXPECT_FALSE(stage.output<VehicleDetection>("detection")->found);
+  // With a window of one refined detection the pose is fixed after it: no more searching.
+  plexus::testing::StageHarness once("vehicle_detector", "{ hold: 1 }");
+  once.set_input("cloud", cloud);
+  once.set_input("ground_cloud", ground);
+  once.run();
+  ASSERT_TRUE(once.output<VehicleDetection>("detection")->side_refined)
+      << once.output<VehicleDetection>("detection")->side_why;
+  const Eigen::Vector3d fixed = once.output<plexus::Pose>("vehicle")->world_from_sensor.translation();
+  plexus::Cloud shifted = cloud;  // the same vehicle seen 0.5 m off: ignored, it is fixed
+  for (auto& p : shifted.points) p.x += 0.5f;
+  once.set_input("cloud", shifted);
+  once.run();
+  EXPECT_EQ(once.output<plexus::Pose>("vehicle")->world_from_sensor.translation(), fixed);
+  EXPECT_EQ(once.output<VehicleDetection>("detection")->why.rfind("held", 0), 0u);
+  EXPECT_EQ(once.results().counters().at("held_frames"), 1);
   plexus::testing::StageHarness moving("vehicle_detector", "{ hold: 10 }");
   cloud.frame_id = "ground";
   moving.set_input("cloud", cloud);
