@@ -461,6 +461,19 @@ TEST_F(CliTest, EveryPipelineInTheRepositoryValidates) {
       std::cout << "[ SKIPPED  ] " << entry.path() << ": ../shared/data is absent\n";
       continue;
     }
+    // Plugins CMake skips when their libraries are missing (OpenCV contrib's rgbd_odometry,
+    // Cyclone DDS's ros2 bridge): a pipeline using them is only checked where they are built.
+    const std::string unknown = "unknown stage type '";
+    if (const auto at = r.err.find(unknown); r.exit_code != 0 && at != std::string::npos) {
+      const std::string type = r.err.substr(at + unknown.size(),
+                                            r.err.find('\'', at + unknown.size()) - at - unknown.size());
+      if ((type == "rgbd_odometry" || type.rfind("ros2_", 0) == 0) &&
+          plexus({"describe", type}).exit_code != 0) {
+        std::cout << "[ SKIPPED  ] " << entry.path() << ": its plugin for '" << type
+                  << "' was not built (an optional dependency is missing)\n";
+        continue;
+      }
+    }
     EXPECT_EQ(r.exit_code, 0) << entry.path() << "\n" << r.err;
   }
   EXPECT_GT(count, 0);

@@ -26,3 +26,14 @@ if(TARGET plexus_rgbd_odometry)
   target_include_directories(hubo_vo_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/e2e)
   target_compile_definitions(hubo_vo_test PRIVATE PLEXUS_EXE="$<TARGET_FILE:plexus_cli>")
 endif()
+# pipelines/ros2_lola.yaml across processes: an independent Cyclone DDS publisher/subscriber
+# (the generated C types only) around the real CLI; only when the ros2 plugin is built.
+if(TARGET plexus_ros2)
+  plexus_add_test(NAME ros2_lola_test SOURCES ros2_lola_test.cpp
+    ${PROJECT_SOURCE_DIR}/tests/e2e/process.cpp
+    ${PROJECT_SOURCE_DIR}/plugins/sources/pcd_sequence/pose_file.cpp
+    LIBRARIES plexus_ros2_dds pcl_io nlohmann_json::nlohmann_json)
+  target_include_directories(ros2_lola_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/e2e
+    ${PROJECT_SOURCE_DIR}/plugins/sources/pcd_sequence)
+  target_compile_definitions(ros2_lola_test PRIVATE PLEXUS_EXE="$<TARGET_FILE:plexus_cli>")
+endif()
