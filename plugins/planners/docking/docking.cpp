@@ -9,11 +9,6 @@
 
 namespace plexus::planners {
 
-double wrap_angle(double a) {
-  a = std::remainder(a, 2.0 * M_PI);
-  return a <= -M_PI ? a + 2.0 * M_PI : a;
-}
-
 DoorError door_error(const PlanarPose& robot, const PlanarPose& entry) {
   const double c = std::cos(entry.yaw), s = std::sin(entry.yaw);
   const double ex = robot.x - entry.x, ey = robot.y - entry.y;

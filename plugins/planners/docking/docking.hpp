@@ -50,8 +50,6 @@ struct DockingSteps {
   double turn = 0.0349065850398866;  // 2 deg
 };
 
-double wrap_angle(double a);
-
 // `robot` expressed in the door frame of `entry`.
 DoorError door_error(const PlanarPose& robot, const PlanarPose& entry);
 

@@ -7,11 +7,6 @@
 namespace plexus::planners {
 namespace {
 
-double wrap(double a) {
-  a = std::remainder(a, 2.0 * M_PI);
-  return a <= -M_PI ? a + 2.0 * M_PI : a;
-}
-
 double median(std::vector<double> v) {
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
@@ -91,7 +86,7 @@ std::optional<ModalCommand> IngressMission::approach_directive(const PlanarPose&
       ++next_;
       continue;
     }
-    const double err = wrap(std::atan2(dy, dx) - robot.yaw);
+    const double err = wrap_angle(std::atan2(dy, dx) - robot.yaw);
     if (std::abs(err) > config_.turn_tolerance) return turn_by(err);
     return ModalCommand{ModalKind::step_forward, dist};
   }
@@ -158,7 +153,7 @@ MissionDecision IngressMission::step(const MissionStep& in) {
         else
           out.command = issue(*cmd, in.stamp);
       } else {
-        const double err = wrap(entry_->yaw - in.robot->yaw);
+        const double err = wrap_angle(entry_->yaw - in.robot->yaw);
         if (std::abs(err) > config_.turn_tolerance)
           out.command = issue(turn_by(err), in.stamp);
         else

@@ -11,6 +11,7 @@
 #include <pcl/point_types.h>
 
 #include "plexus/error.hpp"
+#include "plexus/types/navigation.hpp"
 
 namespace plexus::segmenters {
 namespace {
@@ -19,7 +20,6 @@ constexpr double kPi = 3.141592653589793;
 // m: a box this close to the footprint's side is flush with it (its face is the body's side).
 constexpr double kFlush = 0.01;
 
-double wrap(double a) { return std::remainder(a, 2.0 * kPi); }
 
 struct Candidate {
   double score = -std::numeric_limits<double>::infinity();
@@ -53,7 +53,7 @@ Candidate refine(const VehicleTemplate& t, const ScoreCells& map, const Candidat
   double best = -std::numeric_limits<double>::infinity();
   const int nxy = int(std::lround(half_xy / step_xy)), nyaw = int(std::lround(half_yaw / step_yaw));
   for (int k = -nyaw; k <= nyaw; ++k) {
-    const double yaw = wrap(seed.yaw + k * step_yaw);
+    const double yaw = plexus::wrap_angle(seed.yaw + k * step_yaw);
     if (!yaw_allowed(yaw, o)) continue;
     const VehicleTemplate::Turned turned = t.turn(yaw, map.cell);
     for (int j = -nxy; j <= nxy; ++j)
@@ -77,11 +77,13 @@ Candidate refine(const VehicleTemplate& t, const ScoreCells& map, const Candidat
   c.score = best;
   c.x = seed.x + si / ties * step_xy;
   c.y = seed.y + sj / ties * step_xy;
-  c.yaw = wrap(seed.yaw + sk / ties * step_yaw);
+  c.yaw = plexus::wrap_angle(seed.yaw + sk / ties * step_yaw);
   return c;
 }
 
-Candidate flipped(const Candidate& c) { return {c.score, c.x, c.y, wrap(c.yaw + kPi)}; }
+Candidate flipped(const Candidate& c) {
+  return {c.score, c.x, c.y, plexus::wrap_angle(c.yaw + kPi)};
+}
 
 // A point of the near side's faces in the template's side frame: a along the vehicle axis from
 // the centre, s outward along the side's normal, w its weight (inverse depth-noise variance).
@@ -525,7 +527,7 @@ VehicleDetection detect_vehicle(const pcl::PointCloud<pcl::PointXYZ>& points,
   const double span = full_turn ? kPi : o.yaw_max - o.yaw_min;
   const int yaws = std::max(1, int(std::ceil(span / o.coarse_yaw_step - 1e-9)));
   for (int k = 0; k < yaws; ++k) {
-    const double yaw = wrap(o.yaw_min + k * o.coarse_yaw_step);
+    const double yaw = plexus::wrap_angle(o.yaw_min + k * o.coarse_yaw_step);
     const VehicleTemplate::Turned turned = t2.turn(yaw, coarse.cell);
     for (int r = 0; r < coarse.rows; ++r)
       for (int c = 0; c < coarse.cols; ++c) {

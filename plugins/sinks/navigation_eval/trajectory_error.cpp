@@ -6,11 +6,11 @@
 #include <string>
 
 #include "plexus/error.hpp"
+#include "plexus/types/navigation.hpp"
 
 namespace plexus::sinks {
 namespace {
 
-double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
 
 }  // namespace
 
@@ -41,7 +41,7 @@ bool PlanarTrajectory::at(double stamp, double& x, double& y, double& yaw) const
   const double u = (stamp - stamps_[j - 1]) / (stamps_[j] - stamps_[j - 1]);
   x = x_[j - 1] + u * (x_[j] - x_[j - 1]);
   y = y_[j - 1] + u * (y_[j] - y_[j - 1]);
-  yaw = wrap(yaw_[j - 1] + u * wrap(yaw_[j] - yaw_[j - 1]));
+  yaw = plexus::wrap_angle(yaw_[j - 1] + u * plexus::wrap_angle(yaw_[j] - yaw_[j - 1]));
   return true;
 }
 
@@ -49,7 +49,7 @@ std::optional<PlanarError> PlanarTrajectory::error_of(double stamp, double x, do
                                                       double yaw) const {
   double tx, ty, tyaw;
   if (!at(stamp, tx, ty, tyaw)) return std::nullopt;
-  return PlanarError{std::hypot(x - tx, y - ty), std::abs(wrap(yaw - tyaw))};
+  return PlanarError{std::hypot(x - tx, y - ty), std::abs(plexus::wrap_angle(yaw - tyaw))};
 }
 
 void PlanarAlignment::apply(double& x, double& y, double& yaw) const {
@@ -58,12 +58,12 @@ void PlanarAlignment::apply(double& x, double& y, double& yaw) const {
   const double ay = s * x + c * y + ty;
   x = ax;
   y = ay;
-  yaw = wrap(yaw + rotation);
+  yaw = plexus::wrap_angle(yaw + rotation);
 }
 
 PlanarAlignment align_first(double x, double y, double yaw, double tx, double ty, double tyaw) {
   PlanarAlignment a;
-  a.rotation = wrap(tyaw - yaw);
+  a.rotation = plexus::wrap_angle(tyaw - yaw);
   const double c = std::cos(a.rotation), s = std::sin(a.rotation);
   a.tx = tx - (c * x - s * y);
   a.ty = ty - (s * x + c * y);

@@ -98,11 +98,6 @@ PoseEkfMeasurement PoseEkfMeasurement::pose(double stamp, double x, double y, do
   return m;
 }
 
-double wrap_angle(double a) {
-  a = std::remainder(a, 2 * kPi);  // [−π, π]
-  return a <= -kPi ? a + 2 * kPi : a;
-}
-
 void pose_ekf_predict(const PoseEkfParams& params, double dt, PoseEkfState& x,
                       PoseEkfCovariance& P) {
   if (dt <= 0) return;

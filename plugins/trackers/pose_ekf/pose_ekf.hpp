@@ -23,7 +23,11 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "plexus/types/navigation.hpp"
+
 namespace plexus::trackers {
+
+using plexus::wrap_angle;  // (−π, π]
 
 using PoseEkfState = Eigen::Matrix<double, 5, 1>;       // x, y, yaw, v, ω
 using PoseEkfCovariance = Eigen::Matrix<double, 5, 5>;
@@ -77,9 +81,6 @@ struct PoseEkfEstimate {
   PoseEkfState x = PoseEkfState::Zero();
   PoseEkfCovariance P = PoseEkfCovariance::Zero();
 };
-
-// (−π, π].
-double wrap_angle(double a);
 
 // The prediction of eqs. 4.3 and 4.4 over dt >= 0: F is the Jacobian of f at `x` (yaw and v
 // at the start of the step), Q = diag(q_xy, q_xy, q_yaw, q_v, q_w) dt.

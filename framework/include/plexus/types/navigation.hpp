@@ -27,6 +27,13 @@ struct PlanarPose {
   double yaw = 0.0;  // radians, about z
 };
 
+// An angle in (-pi, pi] (radians): headings and their differences.
+inline double wrap_angle(double a) {
+  constexpr double kTwoPi = 6.283185307179586476925;
+  a = std::remainder(a, kTwoPi);
+  return a <= -kTwoPi / 2 ? a + kTwoPi : a;
+}
+
 // A 3-D pose's planar part in its z-up frame: the position's x, y and the heading of its x axis.
 inline PlanarPose planar_pose_of(const Eigen::Isometry3d& pose) {
   const auto& r = pose.linear();
