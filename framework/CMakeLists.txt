@@ -13,6 +13,7 @@ add_library(plexus SHARED
   src/ros_map.cpp
   src/sample_table.cpp
   src/series.cpp
+  src/stamp.cpp
   src/types.cpp
   src/robot_types.cpp
   src/kinematics.cpp

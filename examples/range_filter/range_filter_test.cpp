@@ -49,7 +49,7 @@ TEST(RangeFilter, KeepsOnlyThePointsWithinTheBand) {
   EXPECT_FLOAT_EQ(range_of(out->points[0]), 1.0f);
   EXPECT_FLOAT_EQ(range_of(out->points[1]), 2.5f);
   EXPECT_EQ(out->frame_id, "camera");
-  EXPECT_DOUBLE_EQ(out->stamp, 4.5);
+  EXPECT_EQ(out->stamp, 4.5);
   EXPECT_EQ(filter.results().series().at("kept").values(), std::vector<double>{2.0});
 }
 

@@ -24,8 +24,8 @@ double ms_since(Clock::time_point start) {
 class TickContext final : public StageContext {
  public:
   TickContext(const ValidatedStage& stage, Results& results,
-              const std::optional<double>& tick_stamp)
-      : stage_(stage), results_(results), tick_stamp_(tick_stamp),
+              const std::optional<Stamp>& tick_stamp, const std::atomic<bool>* const& stop)
+      : stage_(stage), results_(results), tick_stamp_(tick_stamp), stop_(stop),
         inputs_(stage.type->contract.inputs.size()),
         outputs_(stage.type->contract.outputs.size()),
         previous_(stage.type->contract.outputs.size()),
@@ -40,12 +40,13 @@ class TickContext final : public StageContext {
                              to_string(stage_.type->contract.kind) + ", not a source");
     ended_ = true;
   }
-  std::optional<double> tick_stamp() const override { return tick_stamp_; }
-  void set_stamp(double seconds) override {
+  std::optional<Stamp> tick_stamp() const override { return tick_stamp_; }
+  bool stop_requested() const override { return stop_ && stop_->load(); }
+  void set_stamp(Stamp stamp) override {
     if (stage_.type->contract.kind != StageKind::source)
       throw PluginBug("stage '" + stage_.id + "' called set_stamp() but is a " +
                       to_string(stage_.type->contract.kind) + ", not a source");
-    stamp_ = seconds;
+    stamp_ = stamp;
   }
 
   std::shared_ptr<const void> raw_input(const std::string& port,
@@ -102,7 +103,7 @@ class TickContext final : public StageContext {
   }
   const std::shared_ptr<const void>& previous(std::size_t port) const { return previous_[port]; }
   bool ended() const { return ended_; }
-  const std::optional<double>& stamp() const { return stamp_; }
+  const std::optional<Stamp>& stamp() const { return stamp_; }
   const std::shared_ptr<const void>& produced(std::size_t port) const { return outputs_[port]; }
   void set_input(std::size_t port, std::shared_ptr<const void> value) {
     inputs_[port] = std::move(value);
@@ -111,8 +112,9 @@ class TickContext final : public StageContext {
  private:
   const ValidatedStage& stage_;
   Results& results_;
-  const std::optional<double>& tick_stamp_;  // the executor's, set by the clock each tick
-  std::optional<double> stamp_;
+  const std::optional<Stamp>& tick_stamp_;  // the executor's, set by the clock each tick
+  const std::atomic<bool>* const& stop_;     // the executor's, the run's stop_requested
+  std::optional<Stamp> stamp_;
   std::vector<std::shared_ptr<const void>> inputs_;
   std::vector<std::shared_ptr<const void>> outputs_;
   std::vector<std::shared_ptr<const void>> previous_;  // the last tick's, where feeds_back_
@@ -165,7 +167,8 @@ struct Executor::Impl {
   std::vector<std::size_t> upstream_count;
   std::vector<std::size_t> sources, others;
   std::optional<std::size_t> clock;     // the `clock:` source, run before the other sources
-  std::optional<double> tick_stamp;     // its stamp this tick, which every stage sees
+  std::optional<Stamp> tick_stamp;     // its stamp this tick, which every stage sees
+  const std::atomic<bool>* stop_requested = nullptr;  // the running run's, for the stages
   // With a clock, a source other than it that ended its stream: empty from then on.
   std::vector<std::optional<std::int64_t>> ended_at;
   std::vector<bool> finished;
@@ -399,7 +402,8 @@ Executor::Executor(const ValidatedPipeline& pipeline, const PluginRegistry& regi
       d.error(config.where, who + ": " + e.what());
     }
     if (m.instances.size() == i) m.instances.push_back(nullptr);
-    m.contexts.push_back(std::make_unique<TickContext>(s, m.reports[i].results, m.tick_stamp));
+    m.contexts.push_back(std::make_unique<TickContext>(s, m.reports[i].results, m.tick_stamp,
+                                                              m.stop_requested));
   }
   m.ended_at.assign(n, std::nullopt);
   for (const auto& s : m.pipeline.stages)
@@ -441,6 +445,7 @@ RunReport Executor::run(const RunOptions& options) {
   std::optional<internal::ThreadPool> pool;
   if (threads > 1) pool.emplace(threads);
   Tick tick(m.pipeline.stages.size());
+  m.stop_requested = options.stop_requested;
 
   const std::int64_t max_frames =
       options.max_frames >= 0 ? options.max_frames : m.pipeline.config.frames.value_or(-1);
@@ -453,7 +458,11 @@ RunReport Executor::run(const RunOptions& options) {
     tick.begin(frame);
     for (auto& c : m.contexts) c->begin_tick(frame);
     if (m.run_sources(tick, pool ? &*pool : nullptr)) {
-      report.end_of_stream = true;
+      // A source that ended its stream because the stop came while it waited: interrupted.
+      if (options.stop_requested && options.stop_requested->load())
+        report.interrupted = true;
+      else
+        report.end_of_stream = true;
       break;
     }
     const auto processing_start = Clock::now();
@@ -477,6 +486,7 @@ RunReport Executor::run(const RunOptions& options) {
   // Values of the last tick are released before the stages finish.
   for (auto& c : m.contexts) c->release();
   m.finish_all(report, options);
+  m.stop_requested = nullptr;
   report.stages = m.reports;
   return report;
 }

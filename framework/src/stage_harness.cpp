@@ -34,12 +34,13 @@ class HarnessContext final : public StageContext {
                              "not a source");
     ended_ = true;
   }
-  std::optional<double> tick_stamp() const override { return tick_stamp_; }
-  void set_stamp(double seconds) override {
+  std::optional<Stamp> tick_stamp() const override { return tick_stamp_; }
+  bool stop_requested() const override { return stop_requested_; }
+  void set_stamp(Stamp stamp) override {
     if (contract_.kind != StageKind::source)
       throw PluginBug("stage type '" + contract_.name + "' called set_stamp() but is not a "
                              "source");
-    stamp_ = seconds;
+    stamp_ = stamp;
   }
   std::shared_ptr<const void> raw_input(const std::string& port, const char* type) const override {
     return inputs_[index(contract_.inputs, port, type, "read input")];
@@ -69,8 +70,9 @@ class HarnessContext final : public StageContext {
   Results results_;
   std::int64_t frame_ = 0;
   bool ended_ = false;
-  std::optional<double> tick_stamp_;
-  std::optional<double> stamp_;
+  std::optional<Stamp> tick_stamp_;
+  bool stop_requested_ = false;
+  std::optional<Stamp> stamp_;
 };
 
 }  // namespace
@@ -168,10 +170,11 @@ std::shared_ptr<const void> StageHarness::raw_output(const std::string& port,
   return v;
 }
 
-void StageHarness::set_tick_stamp(std::optional<double> seconds) {
-  impl_->ctx->tick_stamp_ = seconds;
+void StageHarness::set_tick_stamp(std::optional<Stamp> stamp) {
+  impl_->ctx->tick_stamp_ = stamp;
 }
-std::optional<double> StageHarness::stamp() const { return impl_->ctx->stamp_; }
+void StageHarness::request_stop() { impl_->ctx->stop_requested_ = true; }
+std::optional<Stamp> StageHarness::stamp() const { return impl_->ctx->stamp_; }
 
 Results& StageHarness::results() { return impl_->ctx->results_; }
 std::int64_t StageHarness::frame() const { return impl_->ctx->frame_; }

@@ -2,6 +2,7 @@ plexus_add_test(NAME framework_test SOURCES
   depth_jump_test.cpp
   playlist_test.cpp
   series_test.cpp
+  stamp_test.cpp
   diagnostics_test.cpp
   contract_test.cpp
   pipeline_config_test.cpp

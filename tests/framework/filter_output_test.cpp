@@ -19,8 +19,9 @@ class RecordingContext final : public StageContext {
   const std::string& stage_id() const override { return id_; }
   Results& results() override { return results_; }
   void end_of_stream() override {}
-  std::optional<double> tick_stamp() const override { return std::nullopt; }
-  void set_stamp(double) override {}
+  std::optional<plexus::Stamp> tick_stamp() const override { return std::nullopt; }
+  void set_stamp(plexus::Stamp) override {}
+  bool stop_requested() const override { return false; }
   std::shared_ptr<const void> raw_input(const std::string&, const char*) const override {
     return nullptr;
   }
@@ -67,11 +68,11 @@ TEST(OutputFiltered, PublishesCloudLabelsAndIndexMapInTheInputsFrameAndStamp) {
   EXPECT_EQ(cloud.size(), 2u);
   EXPECT_EQ(cloud.points[1].x, 2.0f);
   EXPECT_EQ(cloud.frame_id, "camera");
-  EXPECT_DOUBLE_EQ(cloud.stamp, 2.5);
+  EXPECT_EQ(cloud.stamp, 2.5);
   const Labels& labels = ctx.get<Labels>("labels");
   EXPECT_EQ(labels.values, (std::vector<std::uint32_t>{7, 9}));
   EXPECT_EQ(labels.frame_id, "camera");
-  EXPECT_DOUBLE_EQ(labels.stamp, 2.5);
+  EXPECT_EQ(labels.stamp, 2.5);
   const IndexMap& kept = ctx.get<IndexMap>("kept");
   EXPECT_EQ(kept.target, (std::vector<std::int32_t>{0, -1, 1, -1}));
   EXPECT_EQ(kept.target_size, 2u);

@@ -29,6 +29,7 @@
 #include "plexus/params.hpp"
 #include "plexus/port_type.hpp"
 #include "plexus/results.hpp"
+#include "plexus/stamp.hpp"
 
 namespace plexus {
 
@@ -59,13 +60,17 @@ class StageContext {
   virtual Results& results() = 0;
   virtual void end_of_stream() = 0;        // sources only
 
-  // The tick's stamp (seconds): the stamp the pipeline's `clock:` source set with set_stamp()
+  // The tick's stamp: the stamp the pipeline's `clock:` source set with set_stamp()
   // this tick. Every other stage sees it (a source that samples its stream at the camera's
   // frame reads it); nullopt when the pipeline has no clock, and for the clock itself.
-  virtual std::optional<double> tick_stamp() const = 0;
+  virtual std::optional<Stamp> tick_stamp() const = 0;
   // Sources only: the stamp of the frame this tick produced. A source that can be a pipeline's
   // clock calls it on every frame it produces.
-  virtual void set_stamp(double seconds) = 0;
+  virtual void set_stamp(Stamp stamp) = 0;
+  // True once the run was asked to stop (Ctrl-C, RunOptions::stop_requested). A source that
+  // waits for data (a socket, a DDS topic) waits in slices, and when this turns true it ends
+  // its stream at once instead of waiting out its time-out.
+  virtual bool stop_requested() const = 0;
 
   virtual std::shared_ptr<const void> raw_input(const std::string& port,
                                                 const char* type) const = 0;

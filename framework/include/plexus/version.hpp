@@ -6,9 +6,10 @@
 // interface (Stage, StageContext, PluginManifest, the types/ headers). 2: contracts carry port
 // properties, needs, conditions and checks; Params its declared types; Results a Series.
 // 3: StageContext::tick_stamp and set_stamp (the pipeline's clock).
+// 4: stamps are plexus::Stamp (whole nanoseconds), not double seconds.
 #pragma once
 
-#define PLEXUS_ABI_VERSION 3
+#define PLEXUS_ABI_VERSION 4
 
 namespace plexus {
 

@@ -66,7 +66,7 @@ TEST(SsvStage, OneObstaclePerClusterInTheWorldFrame) {
   const auto out = stage.output<plexus::Obstacles>("obstacles");
   ASSERT_TRUE(out);
   EXPECT_EQ(out->frame_id, plexus::kWorldFrame);
-  EXPECT_DOUBLE_EQ(out->stamp, 4.5);
+  EXPECT_EQ(out->stamp, 4.5);
   ASSERT_EQ(out->objects.size(), 3u);
   for (std::size_t k = 0; k < 3; ++k) {
     EXPECT_EQ(out->objects[k].id, static_cast<std::int64_t>(k));
@@ -120,7 +120,7 @@ TEST(SsvStage, EmptyClustersGiveEmptyObstacles) {
   const auto out = stage.output<plexus::Obstacles>("obstacles");
   ASSERT_TRUE(out);
   EXPECT_TRUE(out->objects.empty());
-  EXPECT_DOUBLE_EQ(out->stamp, 2.0);
+  EXPECT_EQ(out->stamp, 2.0);
   EXPECT_EQ(stage.results().series().at("objects").values()[0], 0.0);
 }
 

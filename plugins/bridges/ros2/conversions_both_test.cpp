@@ -64,7 +64,7 @@ TEST(Ros2Both, OneStampRuleOnBothSides) {
   OwnedPoseStamped msg = to_goal_pose(goal);
   msg->header.stamp.sec = 1700000000;
   msg->header.stamp.nanosec = 123456789;
-  const double expected = seconds_from_ros(msg->header.stamp);
+  const Stamp expected = Stamp::from_nanoseconds(1700000000123456789);
   EXPECT_EQ(goal_from_ros(*msg).stamp, expected);
   EXPECT_EQ(pose_from_ros(*msg, "base_link").stamp, expected);
 

@@ -39,16 +39,16 @@ void require_finite(const Eigen::Vector3d& v, const std::string& message,
   for (int i = 0; i < 3; ++i) require_finite(v[i], message, field + "xyz"[i]);
 }
 
-void fill_header(HeaderMsg& header, const std::string& frame_id, double stamp,
+void fill_header(HeaderMsg& header, const std::string& frame_id, Stamp stamp,
                  const std::string& message) {
-  header.stamp = ros_time_from_seconds(stamp, message + " header.stamp");
+  header.stamp = ros_time_from_stamp(stamp, message + " header.stamp");
   set_string(header.frame_id, frame_id);
 }
 
-void read_header(const HeaderMsg& header, std::string& frame_id, double& stamp,
+void read_header(const HeaderMsg& header, std::string& frame_id, Stamp& stamp,
                  const std::string& message) {
   frame_id = get_string(header.frame_id);
-  stamp = seconds_from_ros(header.stamp, message + " header.stamp");
+  stamp = stamp_from_ros(header.stamp, message + " header.stamp");
 }
 
 QuaternionMsg quaternion_msg(const Eigen::Quaterniond& q) {
@@ -199,7 +199,7 @@ Owned<visualization_msgs_msg_dds__MarkerArray_> MarkerTracker::update(const Obst
     }
     adds += o.point_ssvs.size() + 3 * o.line_ssvs.size();
   }
-  ros_time_from_seconds(obstacles.stamp, message + " header.stamp");
+  ros_time_from_stamp(obstacles.stamp, message + " header.stamp");
 
   std::set<std::int32_t> ids;
   for (const Obstacle& o : obstacles.objects) {
@@ -378,7 +378,7 @@ Owned<geometry_msgs_msg_dds__Twist_> to_ros(const Twist& twist) {
 }
 
 Twist from_ros(const geometry_msgs_msg_dds__Twist_& msg, const std::string& frame_id,
-               double stamp) {
+               Stamp stamp) {
   const std::string message = "geometry_msgs/Twist";
   Twist twist;
   twist.linear = {msg.linear.x, msg.linear.y, msg.linear.z};

@@ -13,7 +13,7 @@
 // Pure functions, no DDS traffic. A message built here is an Owned<Msg> (message.hpp, shared
 // with conversions_sensor.hpp): its strings and sequence buffers are dds_alloc'ed and freed by
 // dds_sample_free(DDS_FREE_CONTENTS) when the holder dies, as the descriptors idlc generated
-// say. Stamps go through message.hpp's seconds_from_ros / ros_time_from_seconds. Frame ids
+// say. Stamps go through message.hpp's stamp_from_ros / ros_time_from_stamp. Frame ids
 // pass unchanged (the ROS <-> plexus frame-id mapping is the stages' job). Bad input — a NaN, a
 // zero quaternion, grid data of the wrong length — is a plexus::Error naming the message and the field; a bad stamp in a received
 // message is a RefusedMessage (nanosec >= 1e9), and a stamp ROS cannot carry (negative, NaN,
@@ -102,7 +102,7 @@ Path from_ros(const nav_msgs_msg_dds__Path_& msg);
 // geometry_msgs/Twist has no header: the frame and stamp are not sent, and from_ros takes them.
 Owned<geometry_msgs_msg_dds__Twist_> to_ros(const Twist& twist);
 Twist from_ros(const geometry_msgs_msg_dds__Twist_& msg, const std::string& frame_id = "base",
-               double stamp = 0.0);
+               Stamp stamp = {});
 
 // ---- Pose <-> /tf ------------------------------------------------------------------------------
 // header.frame_id = pose.frame_id (the parent), child_frame_id = pose.sensor_frame_id; the

@@ -282,7 +282,7 @@ TEST(Ros2Nav, OccupancyGridRoundTrip) {
   EXPECT_DOUBLE_EQ(back.origin_x, g.origin_x);
   EXPECT_DOUBLE_EQ(back.origin_y, g.origin_y);
   EXPECT_EQ(back.frame_id, "map");
-  EXPECT_DOUBLE_EQ(back.stamp, g.stamp);
+  EXPECT_EQ(back.stamp, g.stamp);
   EXPECT_TRUE(back.cost.empty());  // no place for the costmap in nav_msgs/OccupancyGrid
 }
 
@@ -345,7 +345,7 @@ TEST(Ros2Nav, PathRoundTrip) {
   EXPECT_DOUBLE_EQ(back.length, 6.0);
   EXPECT_EQ(back.cost, 0.0);  // no field for it
   EXPECT_EQ(back.frame_id, "world");
-  EXPECT_DOUBLE_EQ(back.stamp, 3.75);
+  EXPECT_EQ(back.stamp, 3.75);
 }
 
 TEST(Ros2Nav, BadPaths) {
@@ -411,7 +411,7 @@ TEST(Ros2Nav, PoseTransformStampedRoundTrip) {
   expect_same_transform(back.world_from_sensor, p.world_from_sensor);
   EXPECT_EQ(back.frame_id, "world");
   EXPECT_EQ(back.sensor_frame_id, "camera");
-  EXPECT_DOUBLE_EQ(back.stamp, p.stamp);
+  EXPECT_EQ(back.stamp, p.stamp);
 
   Pose orphan = p;
   orphan.sensor_frame_id.clear();
@@ -436,7 +436,7 @@ TEST(Ros2Nav, TfMessageRoundTripAndFind) {
   const auto found = find_transform(*msg, "world", "camera");
   ASSERT_TRUE(found.has_value());
   expect_same_transform(found->world_from_sensor, newer.world_from_sensor);  // the latest stamp
-  EXPECT_DOUBLE_EQ(found->stamp, newer.stamp);
+  EXPECT_EQ(found->stamp, newer.stamp);
 
   const auto inverse = find_transform(*msg, "base_link", "odom");
   ASSERT_TRUE(inverse.has_value());
@@ -462,7 +462,7 @@ TEST(Ros2Nav, PoseWithCovarianceRoundTripKeepsTheOrder) {
   expect_same_transform(back.world_from_sensor, p.world_from_sensor);
   EXPECT_EQ(back.sensor_frame_id, "camera");
   EXPECT_EQ(back.frame_id, "world");
-  EXPECT_DOUBLE_EQ(back.stamp, p.stamp);
+  EXPECT_EQ(back.stamp, p.stamp);
 
   auto bad = to_pose_with_covariance(p);
   bad->pose.covariance[7] = NAN;
@@ -498,7 +498,7 @@ TEST(Ros2Nav, GoalPoseRoundTrip) {
   EXPECT_DOUBLE_EQ(back.pose.y, -1.0);
   EXPECT_NEAR(back.pose.yaw, 2.0, 1e-12);
   EXPECT_EQ(back.frame_id, "world");
-  EXPECT_DOUBLE_EQ(back.stamp, 5.5);
+  EXPECT_EQ(back.stamp, 5.5);
   EXPECT_DOUBLE_EQ(back.tolerance, Goal{}.tolerance);  // not on the wire
 }
 
@@ -510,7 +510,7 @@ TEST(Ros2Nav, StampsCarryAndBadStampsAreErrors) {
   EXPECT_EQ(msg->header.stamp.nanosec, 0u);
   msg->header.stamp.nanosec = 1000000000u;
   expect_error_naming([&] { goal_from_ros(*msg); }, {"header.stamp", "nanosec 1000000000"});
-  goal.stamp = 1e12;
+  goal.stamp = 5e9;  // a Stamp, but past int32 seconds
   expect_error_naming([&] { to_goal_pose(goal); }, {"header.stamp", "int32"});
 }
 

@@ -185,7 +185,7 @@ CloudWithLabels cloud_from_ros(const sensor_msgs_msg_dds__PointCloud2_& msg) {
   CloudWithLabels out;
   Cloud& cloud = out.cloud;
   cloud.frame_id = get_string(msg.header.frame_id);
-  cloud.stamp = seconds_from_ros(msg.header.stamp);
+  cloud.stamp = stamp_from_ros(msg.header.stamp);
   cloud.points.resize(width * height);
   cloud.points.width = static_cast<std::uint32_t>(width);
   cloud.points.height = static_cast<std::uint32_t>(height);
@@ -234,7 +234,7 @@ OwnedPointCloud2 cloud_to_ros(const Cloud& cloud, const Labels* labels) {
 
   OwnedPointCloud2 out;
   auto& msg = *out;
-  msg.header.stamp = ros_time_from_seconds(cloud.stamp);
+  msg.header.stamp = ros_time_from_stamp(cloud.stamp);
   set_string(msg.header.frame_id, cloud.frame_id);
   msg.width = cloud.points.width;
   msg.height = cloud.points.height;
@@ -299,11 +299,11 @@ cv::Mat mat_from_ros(const sensor_msgs_msg_dds__Image_& image, int cv_type) {
 
 OwnedImageWithInfo image_to_ros(const cv::Mat& mat, const char* encoding,
                                 const PinholeIntrinsics& k, const std::string& frame_id,
-                                double stamp) {
+                                Stamp stamp) {
   OwnedImageWithInfo out;
   auto& image = *out.image;
   auto& info = *out.info;
-  const RosTime time = ros_time_from_seconds(stamp);
+  const RosTime time = ros_time_from_stamp(stamp);
   for (auto* header : {&image.header, &info.header}) {
     header->stamp = time;
     set_string(header->frame_id, frame_id);
@@ -363,7 +363,7 @@ DepthImage depth_from_ros(const sensor_msgs_msg_dds__Image_& image,
   }
   depth.intrinsics = intrinsics_from_ros(info, image.width, image.height);
   depth.frame_id = get_string(image.header.frame_id);
-  depth.stamp = seconds_from_ros(image.header.stamp);
+  depth.stamp = stamp_from_ros(image.header.stamp);
   return depth;
 }
 
@@ -384,7 +384,7 @@ ColorImage color_from_ros(const sensor_msgs_msg_dds__Image_& image,
   }
   color.intrinsics = intrinsics_from_ros(info, image.width, image.height);
   color.frame_id = get_string(image.header.frame_id);
-  color.stamp = seconds_from_ros(image.header.stamp);
+  color.stamp = stamp_from_ros(image.header.stamp);
   return color;
 }
 
@@ -412,7 +412,7 @@ OwnedImageWithInfo color_to_ros(const ColorImage& color) {
 ImuSamples imu_from_ros(const sensor_msgs_msg_dds__Imu_& msg) {
   constexpr const char* type = "sensor_msgs/Imu";
   ImuSample sample;
-  sample.stamp = seconds_from_ros(msg.header.stamp);
+  sample.stamp = stamp_from_ros(msg.header.stamp);
   sample.angular_velocity = vector_from_ros(msg.angular_velocity, type, "angular_velocity");
   sample.linear_acceleration = vector_from_ros(msg.linear_acceleration, type, "linear_acceleration");
   ImuSamples out;
@@ -425,7 +425,7 @@ ImuSamples imu_from_ros(const sensor_msgs_msg_dds__Imu_& msg) {
 Odometry odometry_from_ros(const nav_msgs_msg_dds__Odometry_& msg) {
   constexpr const char* type = "nav_msgs/Odometry";
   OdometrySample sample;
-  sample.stamp = seconds_from_ros(msg.header.stamp);
+  sample.stamp = stamp_from_ros(msg.header.stamp);
   sample.has_pose = true;
   sample.pose = isometry_from_ros(msg.pose.pose, type);
   covariance_from_ros(msg.pose.covariance, sample.pose_covariance, type, "pose.covariance");
@@ -454,7 +454,7 @@ JointState joint_state_from_ros(const sensor_msgs_msg_dds__JointState_& msg) {
   check_length(msg.velocity._length, "velocities", true);
   check_length(msg.effort._length, "efforts", true);
   JointState out;
-  out.stamp = seconds_from_ros(msg.header.stamp);
+  out.stamp = stamp_from_ros(msg.header.stamp);
   std::set<std::string> seen;
   for (std::uint32_t i = 0; i < n; ++i) {
     const std::string name = get_string(msg.name._buffer[i]);
@@ -478,7 +478,7 @@ Pose pose_from_ros(const geometry_msgs_msg_dds__PoseStamped_& msg,
   pose.world_from_sensor = isometry_from_ros(msg.pose, "geometry_msgs/PoseStamped");
   pose.frame_id = get_string(msg.header.frame_id);
   pose.sensor_frame_id = sensor_frame_id;
-  pose.stamp = seconds_from_ros(msg.header.stamp);
+  pose.stamp = stamp_from_ros(msg.header.stamp);
   return pose;
 }
 
@@ -486,7 +486,7 @@ OwnedPoseStamped pose_to_ros(const Pose& pose) {
   require_valid(pose, "ros2 PoseStamped");
   OwnedPoseStamped out;
   auto& msg = *out;
-  msg.header.stamp = ros_time_from_seconds(pose.stamp);
+  msg.header.stamp = ros_time_from_stamp(pose.stamp);
   set_string(msg.header.frame_id, pose.frame_id);
   const Eigen::Vector3d t = pose.world_from_sensor.translation();
   msg.pose.position.x = t.x();

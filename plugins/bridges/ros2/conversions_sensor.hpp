@@ -23,8 +23,8 @@
 // parameter gives), so one conversion serves every robot's frame naming.
 //
 // RefusedMessage, the Owned<Msg> holders (OwnedPointCloud2, OwnedImage, ...), set_string,
-// resize_sequence and the stamp conversion (seconds_from_ros, ros_time_from_seconds,
-// RosTimeMemory) are in message.hpp, shared with conversions_nav.hpp.
+// resize_sequence and the stamp conversion (stamp_from_ros, ros_time_from_stamp) are in
+// message.hpp, shared with conversions_nav.hpp.
 #pragma once
 
 #include <cstdint>

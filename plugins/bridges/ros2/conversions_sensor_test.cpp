@@ -53,63 +53,46 @@ void expect_same_points(const Cloud& a, const Cloud& b) {
 
 // ---- time -----------------------------------------------------------------------------------
 
-// The issue asks that stamps survive the round trip exactly. With plexus's double seconds they
-// cannot for today's epoch stamps: near 1.7e9 s a double is spaced 2^-22 s ≈ 238 ns apart.
-TEST(Ros2Time, EpochStampsDoNotRoundTripThroughDouble) {
-  const RosTime original = ros_time(1700000000, 123456789);
-  const double seconds = seconds_from_ros(original);
-  EXPECT_EQ(std::nextafter(seconds, 2e9) - seconds, std::ldexp(1.0, -22));
-  const RosTime back = ros_time_from_seconds(seconds);
-  EXPECT_EQ(back.sec, original.sec);
-  EXPECT_NE(back.nanosec, original.nanosec);  // the failure the issue's requirement meets
-  EXPECT_LE(std::abs(std::int64_t(back.nanosec) - std::int64_t(original.nanosec)), 120);
-
-  // Over random nanoseconds, about 1 in 238 survives.
+// The issue asks that stamps survive the round trip exactly. plexus::Stamp keeps nanoseconds,
+// so an epoch stamp — whose nanoseconds a double cannot hold (238 ns apart near 1.7e9 s) —
+// comes back exactly, both ways.
+TEST(Ros2Time, EpochStampsRoundTripExactly) {
   std::mt19937 rng(13);
   std::uniform_int_distribution<std::uint32_t> nanosec(0, 999999999);
-  int exact = 0;
   for (int i = 0; i < 10000; ++i) {
     const RosTime t = ros_time(1700000000 + i, nanosec(rng));
-    exact += ros_time_from_seconds(seconds_from_ros(t)).nanosec == t.nanosec;
+    const Stamp s = stamp_from_ros(t);
+    EXPECT_EQ(s.nanoseconds(), std::int64_t(t.sec) * 1000000000 + t.nanosec);
+    const RosTime back = ros_time_from_stamp(s);
+    ASSERT_EQ(back.sec, t.sec);
+    ASSERT_EQ(back.nanosec, t.nanosec);
   }
-  EXPECT_LT(exact, 200);
+  // Two Times 1 ns apart: one double, two Stamps.
+  const Stamp a = stamp_from_ros(ros_time(1700000000, 123456789));
+  const Stamp b = stamp_from_ros(ros_time(1700000000, 123456790));
+  EXPECT_EQ(a.seconds(), b.seconds());
+  EXPECT_NE(a, b);
 }
 
-// The other direction is exact: a double stamp ≥ 2^23 s, or one nearest to a whole number of
-// nanoseconds (what a file source parses), comes back bit for bit.
-TEST(Ros2Time, DoubleStampsRoundTripThroughRos) {
+// Stamps made from seconds in plexus (what a file source parses) come back from ROS as they
+// left, and a fraction of a nanosecond rounds into the next second where it must.
+TEST(Ros2Time, PlexusStampsRoundTripThroughRos) {
   std::mt19937_64 rng(13);
-  std::uniform_real_distribution<double> epoch(1.6e9, 1.8e9);
+  std::uniform_real_distribution<double> epoch(0.0, 2e9);
   for (int i = 0; i < 10000; ++i) {
-    const double s = epoch(rng);
-    EXPECT_EQ(seconds_from_ros(ros_time_from_seconds(s)), s) << s;
+    const Stamp s = epoch(rng);
+    ASSERT_EQ(stamp_from_ros(ros_time_from_stamp(s)), s) << s.nanoseconds();
   }
-  std::uniform_int_distribution<std::int64_t> ns(0, std::int64_t(1000) * 1000000000);
-  for (int i = 0; i < 10000; ++i) {
-    const std::int64_t n = ns(rng);
-    const double s = double(n / 1000000000) + double(n % 1000000000) / 1e9;
-    EXPECT_EQ(seconds_from_ros(ros_time_from_seconds(s)), s) << n;
-  }
-  EXPECT_EQ(ros_time_from_seconds(0.9999999999).sec, 1);  // rounds up into the next second
-  EXPECT_EQ(ros_time_from_seconds(0.9999999999).nanosec, 0u);
-}
-
-TEST(Ros2Time, MemoryKeepsReceivedTimesExact) {
-  RosTimeMemory memory(4);
-  const RosTime a = ros_time(1700000000, 123456789), b = ros_time(1700000001, 987654321);
-  const double sa = memory.remember(a), sb = memory.remember(b);
-  EXPECT_EQ(memory.to_ros(sa).nanosec, a.nanosec);
-  EXPECT_EQ(memory.to_ros(sb).nanosec, b.nanosec);
-  EXPECT_EQ(memory.to_ros(sb).sec, b.sec);
-  for (std::uint32_t i = 0; i < 4; ++i) memory.remember(ros_time(10, i));
-  EXPECT_NE(memory.to_ros(sa).nanosec, a.nanosec);  // forgotten after `capacity` newer ones
+  const RosTime up = ros_time_from_stamp(0.9999999999);
+  EXPECT_EQ(up.sec, 1);
+  EXPECT_EQ(up.nanosec, 0u);
 }
 
 TEST(Ros2Time, BadStampsRefused) {
-  expect_refused([] { seconds_from_ros(ros_time(1, 1000000000)); }, "nanosec 1000000000");
-  EXPECT_THROW(ros_time_from_seconds(-0.5), Error);
-  EXPECT_THROW(ros_time_from_seconds(std::nan("")), Error);
-  EXPECT_THROW(ros_time_from_seconds(3e9), Error);
+  expect_refused([] { stamp_from_ros(ros_time(1, 1000000000)); }, "nanosec 1000000000");
+  EXPECT_THROW(ros_time_from_stamp(-0.5), Error);
+  EXPECT_THROW(ros_time_from_stamp(3e9), Error);
+  EXPECT_THROW(ros_time_from_stamp(Stamp::from_nanoseconds(std::int64_t(1) << 62)), Error);
 }
 
 // ---- frames ---------------------------------------------------------------------------------

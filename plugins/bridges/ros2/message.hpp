@@ -1,11 +1,11 @@
 // message.hpp — what every ROS 2 conversion shares (issue 13): the holder that owns an
 // idlc-generated C message, the builders of its strings and sequences, the stamp conversion
-// between builtin_interfaces/Time and plexus's double seconds, and RefusedMessage.
+// between builtin_interfaces/Time and plexus::Stamp, and RefusedMessage.
 //
 //   plexus::ros2::Owned<nav_msgs_msg_dds__Path_> path;        // zeroed, frees itself
 //   plexus::ros2::set_string(path->header.frame_id, "map");
 //   plexus::ros2::resize_sequence(path->poses, 3);            // zeroed elements, owned
-//   path->header.stamp = plexus::ros2::ros_time_from_seconds(12.25);
+//   path->header.stamp = plexus::ros2::ros_time_from_stamp(12.25);
 //
 // conversions_sensor.hpp and conversions_nav.hpp both build on this header, so a stage may
 // include both (conversions_both_test.cpp checks that they coexist).
@@ -30,6 +30,7 @@
 #include "nav_msgs/msg/Odometry.h"
 #include "nav_msgs/msg/Path.h"
 #include "plexus/error.hpp"
+#include "plexus/stamp.hpp"
 #include "sensor_msgs/msg/CameraInfo.h"
 #include "sensor_msgs/msg/Image.h"
 #include "sensor_msgs/msg/Imu.h"
@@ -149,37 +150,16 @@ void resize_sequence(Seq& seq, std::size_t length) {
 
 // ---- stamps ----------------------------------------------------------------------------------
 //
-// plexus keeps stamps as double seconds; ROS as int32 sec + uint32 nanosec. From ROS to plexus
-// is sec + nanosec / 1e9, rounded once: near 1.7e9 s (today's epoch stamps) a double's spacing
-// is 2^-22 s ≈ 238 ns, so ROS → plexus → ROS does NOT return the nanoseconds in general
-// (conversions_sensor_test: Ros2Time.EpochStampsDoNotRoundTripThroughDouble). plexus → ROS →
-// plexus is exact for every stamp ≥ 2^23 s and for every double nearest to a whole number of
-// nanoseconds below (what file sources write). RosTimeMemory makes ROS → plexus → ROS exact
-// when the stage keeps the Time it received.
+// plexus keeps stamps as whole nanoseconds (plexus::Stamp), so a ROS Time (int32 sec + uint32
+// nanosec) converts both ways exactly: ROS → plexus → ROS and plexus → ROS → plexus return the
+// same nanoseconds, in one process or across two.
 using RosTime = builtin_interfaces_msg_dds__Time_;
 
 // Throws RefusedMessage for nanosec ≥ 1e9 (not a normalized Time), its text starting with
 // `where` (the message and field, e.g. "nav_msgs/Path header.stamp").
-double seconds_from_ros(const RosTime& time, const std::string& where = "builtin_interfaces/Time");
-// The nearest nanosecond (0.9999999999 s is 1 s 0 ns). Throws plexus::Error naming `where` for
-// a non-finite or negative stamp, or one that is (or rounds to) ≥ 2^31 s: a stamp ROS cannot
+Stamp stamp_from_ros(const RosTime& time, const std::string& where = "builtin_interfaces/Time");
+// Throws plexus::Error naming `where` for a negative stamp or one ≥ 2^31 s: a stamp ROS cannot
 // carry is a bug upstream, not a bad message.
-RosTime ros_time_from_seconds(double seconds, const std::string& where = "stamp");
-
-// The ROS Times of the last `capacity` messages received, by the double they became, so a
-// sink publishing a value stamped with one of them republishes the exact Time.
-class RosTimeMemory {
- public:
-  explicit RosTimeMemory(std::size_t capacity = 256) : capacity_(capacity) {}
-  // seconds_from_ros(time), remembered.
-  double remember(const RosTime& time);
-  // The remembered Time that became `seconds` (the latest when two became the same double),
-  // else ros_time_from_seconds(seconds).
-  RosTime to_ros(double seconds) const;
-
- private:
-  std::size_t capacity_;
-  std::vector<std::pair<double, RosTime>> recent_;  // oldest first
-};
+RosTime ros_time_from_stamp(Stamp stamp, const std::string& where = "stamp");
 
 }  // namespace plexus::ros2

@@ -128,28 +128,8 @@ void rename_frame(char*& field, const std::optional<FrameMap>& map) {
   if (map) set_string(field, map_frame_id(*map, get_string(field)));
 }
 
-// The ROS Times the source received in this process, so a sink publishing a value stamped with
-// one of them sends that exact Time back: double seconds cannot hold an epoch stamp's
-// nanoseconds (message.hpp), and RViz or tf look a frame up by its exact stamp.
-std::mutex& received_times_mutex() {
-  static std::mutex mutex;
-  return mutex;
-}
-RosTimeMemory& received_times() {
-  static RosTimeMemory memory;
-  return memory;
-}
-double remember_received(const RosTime& time) {
-  const std::lock_guard<std::mutex> lock(received_times_mutex());
-  return received_times().remember(time);
-}
-RosTime time_to_send(double seconds) {
-  const std::lock_guard<std::mutex> lock(received_times_mutex());
-  return received_times().to_ros(seconds);
-}
-
 // What a sink does to every header of a message it built: the frame through frame_map, the
-// stamp replaced by the exact Time it was received with when the source saw it.
+// value's stamp as a ROS Time (exact: plexus keeps nanoseconds).
 struct HeaderFix {
   const std::optional<FrameMap>& map;
   RosTime stamp;
@@ -306,10 +286,14 @@ class Ros2Out final : public Stage {
 
   void process(StageContext& ctx) override {
     const auto value = ctx.template input<typename Kind::Input>(Kind::kPort);
-    const HeaderFix fix{params_.frame_map, time_to_send(value->stamp)};
+    const HeaderFix fix{params_.frame_map, ros_time_from_stamp(value->stamp)};
     const auto msg = kind_.convert(*value, fix);
     if (!waited_) {
-      if (wait_for_ > 0 && !writer_->wait_for_readers(wait_for_, subscriber_timeout_))
+      const StopRequested stop = [&ctx] { return ctx.stop_requested(); };
+      const bool matched =
+          wait_for_ == 0 || writer_->wait_for_readers(wait_for_, subscriber_timeout_, stop);
+      if (!matched && ctx.stop_requested()) return;  // Ctrl-C while waiting: the run is ending
+      if (!matched)
         throw Error(std::string(Kind::kType) + ": " + std::to_string(writer_->matched_readers()) +
                     " of " + std::to_string(wait_for_) + " subscribers matched on " +
                     writer_->dds_topic() + " within subscriber_timeout");
@@ -403,8 +387,14 @@ class Ros2TopicIn final : public Stage {
   }
 
   void process(StageContext& ctx) override {
+    // Every wait is sliced (dds.hpp): Ctrl-C ends the stream within a slice, not a timeout.
+    const StopRequested stop = [&ctx] { return ctx.stop_requested(); };
     for (;;) {
-      auto loan = clouds_->take(timeout_);
+      auto loan = clouds_->take(timeout_, stop);
+      if (!loan && ctx.stop_requested()) {
+        ctx.results().set("end", "stopped while waiting on " + clouds_->dds_topic());
+        return ctx.end_of_stream();
+      }
       if (!loan) {
         ctx.results().set("end", "no cloud on " + clouds_->dds_topic() + " within timeout");
         return ctx.end_of_stream();
@@ -414,14 +404,17 @@ class Ros2TopicIn final : public Stage {
       const RosTime stamp = (*loan)->header.stamp;
       try {
         converted = cloud_from_ros(**loan);
-        remember_received(stamp);
       } catch (const RefusedMessage& e) {
         drop(ctx, e.what());
         continue;
       }
       std::optional<Pose> pose;
       if (poses_) {
-        pose = pair_pose(ctx, stamp);
+        pose = pair_pose(ctx, stamp, stop);
+        if (!pose && ctx.stop_requested()) {
+          ctx.results().set("end", "stopped while waiting on " + poses_->dds_topic());
+          return ctx.end_of_stream();
+        }
         if (!pose) {
           drop(ctx, "no pose on " + poses_->dds_topic() + " stamped " + std::to_string(stamp.sec) +
                         "." + std::to_string(stamp.nanosec) + " within pair_timeout");
@@ -449,7 +442,8 @@ class Ros2TopicIn final : public Stage {
   // The pose stamped exactly `stamp`: from those that arrived before it, else taken until
   // pair_timeout. Poses older than the cloud are of clouds already gone: discarded; newer ones
   // are kept for the next clouds.
-  std::optional<Pose> pair_pose(StageContext& ctx, const RosTime& stamp) {
+  std::optional<Pose> pair_pose(StageContext& ctx, const RosTime& stamp,
+                                const StopRequested& stop) {
     const auto deadline = std::chrono::steady_clock::now() + pair_timeout_;
     for (;;) {
       while (!pending_.empty() && earlier(pending_.front().first, stamp)) pending_.erase(pending_.begin());
@@ -460,7 +454,8 @@ class Ros2TopicIn final : public Stage {
       }
       const auto now = std::chrono::steady_clock::now();
       if (now >= deadline) return std::nullopt;
-      auto loan = poses_->take(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now));
+      auto loan = poses_->take(
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now), stop);
       if (!loan) return std::nullopt;
       try {
         Pose pose = pose_from_ros(**loan, sensor_frame_id_);

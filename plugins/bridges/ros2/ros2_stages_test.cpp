@@ -226,6 +226,33 @@ TEST(Ros2Stages, SourcePairsCloudsWithPosesByStampThenTimesOut) {
   EXPECT_EQ(in.results().counters().count("dropped"), 0u);
 }
 
+// Ctrl-C while the source waits: the stop request ends the stream (the wait is sliced), with
+// the reason in its summary, instead of the 600 s timeout. Without it this test would hit
+// ctest's time-out.
+TEST(Ros2Stages, StopRequestEndsTheSourcesWait) {
+  const std::uint32_t domain = unique_test_domain();
+  StageHarness in("ros2_topic_in", "{" + common(domain, unique_test_topic("stop"), "reliable") +
+                                       ", timeout: 600}");
+  in.request_stop();
+  in.run();
+  EXPECT_TRUE(in.ended());
+  const auto& summaries = in.results().summaries();
+  ASSERT_EQ(summaries.count("end"), 1u);
+  EXPECT_NE(std::get<std::string>(summaries.at("end")).find("stopped"), std::string::npos);
+}
+
+// Ctrl-C while a sink waits for its subscriber: nothing is published and it is no error (the
+// run is ending), where the same wait timing out is one.
+TEST(Ros2Stages, StopRequestEndsTheSinksWaitForSubscribers) {
+  const std::uint32_t domain = unique_test_domain();
+  StageHarness out("ros2_pose_out", "{" + common(domain, unique_test_topic("stop_out"), "reliable") +
+                                        ", wait_for_subscribers: 1, subscriber_timeout: 600}");
+  out.set_input("pose", make_pose(1.0, 0.0, "world"));
+  out.request_stop();
+  EXPECT_NO_THROW(out.run());
+  EXPECT_EQ(out.results().counters().count("published"), 0u);
+}
+
 TEST(Ros2Stages, SourceCountsRefusedAndUnpairedMessages) {
   SourceUnderTest side("refused", "0.2");
   StageHarness& in = side.in;
@@ -297,8 +324,9 @@ TEST(Ros2Stages, ReceivedStampsArePublishedBackExactly) {
   side.clouds.write(*cloud);
   side.in.run();
   ASSERT_FALSE(side.in.ended());
-  // The double the stage holds is not the nanoseconds (or this test would prove nothing).
-  ASSERT_NE(ros_time_from_seconds(side.in.output<Cloud>("cloud")->stamp).nanosec, exact.nanosec);
+  // The stage holds the nanoseconds, which a double near 1.7e9 s cannot.
+  ASSERT_EQ(side.in.output<Cloud>("cloud")->stamp.nanoseconds(), 1700000000123456789);
+  ASSERT_EQ(side.in.output<Pose>("pose")->stamp, side.in.output<Cloud>("cloud")->stamp);
 
   cloud_out.set_input("cloud", side.in.output<Cloud>("cloud"));
   cloud_out.run();

@@ -40,7 +40,7 @@ TEST(CropBoxStage, KeepsThePointsInsideInTheCloudsFrame) {
   ASSERT_TRUE(cloud);
   EXPECT_EQ(cloud->size(), 2u);
   EXPECT_EQ(cloud->frame_id, "camera");
-  EXPECT_DOUBLE_EQ(cloud->stamp, 2.0);
+  EXPECT_EQ(cloud->stamp, 2.0);
   const auto kept = stage.output<plexus::IndexMap>("kept");
   ASSERT_TRUE(kept);
   EXPECT_EQ(kept->target, (std::vector<std::int32_t>{0, -1, 1}));
@@ -61,7 +61,7 @@ TEST(CropBoxStage, NegativeRemovesThePointsInsideAndCarriesLabels) {
   const auto out_labels = stage.output<plexus::Labels>("labels");
   EXPECT_EQ(out_labels->values, (std::vector<std::uint32_t>{8}));
   EXPECT_EQ(out_labels->frame_id, "camera") << "the cloud's frame, not the labels' own \"\"";
-  EXPECT_DOUBLE_EQ(out_labels->stamp, 2.0);
+  EXPECT_EQ(out_labels->stamp, 2.0);
 }
 
 TEST(CropBoxStage, MinNotBelowMaxIsAParamError) {

@@ -79,7 +79,7 @@ TEST(DepthToCloudStage, KeepsFrameAndStamp) {
   auto cloud = stage.output<plexus::Cloud>("cloud");
   ASSERT_TRUE(cloud);
   EXPECT_EQ(cloud->frame_id, "left_camera");
-  EXPECT_DOUBLE_EQ(cloud->stamp, 12.5);
+  EXPECT_EQ(cloud->stamp, 12.5);
   EXPECT_TRUE(cloud->organized());
   EXPECT_FLOAT_EQ(cloud->points.at(1, 1).z, 1.0f);
   EXPECT_TRUE(std::isnan(cloud->points.at(0, 0).z));  // 2 m > max_depth

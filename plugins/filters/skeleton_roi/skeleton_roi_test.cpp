@@ -215,7 +215,7 @@ TEST(SkeletonRoiStage, OutputsTheRoiCloudIndexMapAndDistances) {
   EXPECT_EQ(cloud->size(), 2u);
   EXPECT_FALSE(cloud->organized());
   EXPECT_EQ(cloud->frame_id, "camera");
-  EXPECT_DOUBLE_EQ(cloud->stamp, 3.5);
+  EXPECT_EQ(cloud->stamp, 3.5);
   const auto map = stage.output<plexus::IndexMap>("index_map");
   EXPECT_EQ(map->target, (std::vector<std::int32_t>{0, -1, -1, 1}));
   EXPECT_EQ(map->target_size, 2u);
@@ -226,7 +226,7 @@ TEST(SkeletonRoiStage, OutputsTheRoiCloudIndexMapAndDistances) {
   EXPECT_EQ(d->quantity, "distance to the skeleton");
   EXPECT_EQ(d->unit, "m");
   EXPECT_EQ(d->frame_id, "camera");
-  EXPECT_DOUBLE_EQ(d->stamp, 3.5);
+  EXPECT_EQ(d->stamp, 3.5);
   EXPECT_EQ(stage.results().series().at("roi_points").values(), std::vector<double>{2.0});
   EXPECT_EQ(stage.results().series().at("roi_fraction").values(), std::vector<double>{2.0 / 3.0});
 }

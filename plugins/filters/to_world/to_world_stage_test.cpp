@@ -44,7 +44,7 @@ TEST(ToWorldStage, OutputsTheCloudInTheWorldFrame) {
   const auto out = stage.output<plexus::Cloud>("cloud");
   ASSERT_TRUE(out);
   EXPECT_EQ(out->frame_id, plexus::kWorldFrame);
-  EXPECT_DOUBLE_EQ(out->stamp, 3.0);
+  EXPECT_EQ(out->stamp, 3.0);
   ASSERT_EQ(out->size(), 1u);
   EXPECT_FLOAT_EQ(out->points[0].x, 1.5f);
   EXPECT_FLOAT_EQ(out->points[0].z, 2.0f);

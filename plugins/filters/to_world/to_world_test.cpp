@@ -62,7 +62,7 @@ TEST(ToWorld, MovesEveryPointByThePoseAndKeepsTheLayout) {
 
   EXPECT_EQ(out.frame_id, plexus::kWorldFrame);
   EXPECT_EQ(out.points.header.frame_id, plexus::kWorldFrame);
-  EXPECT_DOUBLE_EQ(out.stamp, 12.5);
+  EXPECT_EQ(out.stamp, 12.5);
   EXPECT_EQ(out.points.width, 4u);
   EXPECT_EQ(out.points.height, 3u);
   EXPECT_FALSE(out.points.is_dense);

@@ -48,7 +48,7 @@ TEST(VoxelGridStage, DownsamplesWithTheDefaultCentimetreLeaf) {
   ASSERT_TRUE(cloud);
   EXPECT_EQ(cloud->size(), 2u);
   EXPECT_EQ(cloud->frame_id, plexus::kWorldFrame);
-  EXPECT_DOUBLE_EQ(cloud->stamp, 4.25);
+  EXPECT_EQ(cloud->stamp, 4.25);
   EXPECT_FALSE(cloud->organized());
   const auto voxel_of = stage.output<plexus::IndexMap>("voxel_of");
   ASSERT_TRUE(voxel_of);
@@ -66,7 +66,7 @@ TEST(VoxelGridStage, CarriesLabelsWhenGiven) {
   ASSERT_TRUE(labels);
   EXPECT_EQ(labels->values, (std::vector<std::uint32_t>{8, 5}));
   EXPECT_EQ(labels->frame_id, plexus::kWorldFrame);  // the cloud's, not the labels' own ""
-  EXPECT_DOUBLE_EQ(labels->stamp, 4.25);
+  EXPECT_EQ(labels->stamp, 4.25);
 }
 
 TEST(VoxelGridStage, HonoursLeaf) {

@@ -198,7 +198,7 @@ TEST(DepthMapStage, OutputsClustersIntoTheInputCloud) {
   ASSERT_TRUE(out);
   EXPECT_EQ(out->cloud.get(), input.get()) << "the input cloud, shared, not a copy";
   EXPECT_EQ(out->frame_id, "camera");
-  EXPECT_DOUBLE_EQ(out->stamp, 3.5);
+  EXPECT_EQ(out->stamp, 3.5);
   ASSERT_EQ(out->indices.size(), 2u);
   EXPECT_EQ(out->indices[0].size(), 2500u);
   EXPECT_EQ(out->planes.size(), 1u);

@@ -142,7 +142,7 @@ TEST(GroundTracker, RemovesTheFloorUnderABoxAndRectifies) {
   const auto rectified = tracker.output<plexus::Cloud>("cloud");
   ASSERT_EQ(rectified->size(), c.size());
   EXPECT_EQ(rectified->frame_id, "ground");
-  EXPECT_DOUBLE_EQ(rectified->stamp, 2.0);
+  EXPECT_EQ(rectified->stamp, 2.0);
   for (std::size_t i = 0; i < floor_points; ++i) ASSERT_NEAR(rectified->points[i].z, 0.0, 1e-3);
   const auto pose = tracker.output<plexus::Pose>("rectification");
   EXPECT_EQ(pose->frame_id, "ground");

@@ -90,7 +90,7 @@ TEST(LccpStage, OutputsClustersIntoTheInputCloud) {
   ASSERT_TRUE(out);
   EXPECT_EQ(out->cloud.get(), input.get()) << "the input cloud, shared, not a copy";
   EXPECT_EQ(out->frame_id, "camera");
-  EXPECT_DOUBLE_EQ(out->stamp, 1.5);
+  EXPECT_EQ(out->stamp, 1.5);
   EXPECT_EQ(out->indices.size(), 2u);
   EXPECT_EQ(stage.results().series().at("clusters").values(), std::vector<double>{2.0});
 }

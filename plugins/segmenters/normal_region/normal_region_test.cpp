@@ -328,7 +328,7 @@ TEST(NormalRegionStage, OutputsClustersOfTheInputCloud) {
   ASSERT_TRUE(out);
   EXPECT_EQ(out->cloud, cloud) << "the input's shared pointer, not a copy";
   EXPECT_EQ(out->frame_id, "camera");
-  EXPECT_DOUBLE_EQ(out->stamp, 4.5);
+  EXPECT_EQ(out->stamp, 4.5);
   EXPECT_EQ(out->indices.size(), 4u);
   EXPECT_EQ(out->planes.size(), 1u);
   EXPECT_EQ(stage.results().series().at("clusters").values(), std::vector<double>{4.0});

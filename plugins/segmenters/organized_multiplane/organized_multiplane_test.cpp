@@ -130,7 +130,7 @@ TEST(OrganizedMultiplaneStage, OutputsClustersIntoTheInputCloud) {
   ASSERT_TRUE(out);
   EXPECT_EQ(out->cloud.get(), input.get()) << "the input cloud, shared, not a copy";
   EXPECT_EQ(out->frame_id, "camera");
-  EXPECT_DOUBLE_EQ(out->stamp, 2.5);
+  EXPECT_EQ(out->stamp, 2.5);
   EXPECT_GE(out->indices.size(), 2u);
   EXPECT_EQ(out->planes.size(), 1u);
   EXPECT_EQ(stage.results().series().at("planes").values(), std::vector<double>{1.0});

@@ -547,7 +547,7 @@ TEST(RansacEuclideanStage, OutputsClustersIntoTheInputCloud) {
   ASSERT_TRUE(out);
   EXPECT_EQ(out->cloud.get(), input.get()) << "the input cloud, shared, not a copy";
   EXPECT_EQ(out->frame_id, plexus::kWorldFrame);
-  EXPECT_DOUBLE_EQ(out->stamp, 2.5);
+  EXPECT_EQ(out->stamp, 2.5);
   ASSERT_EQ(out->indices.size(), 2u) << "the two boxes";
   EXPECT_GT(out->indices[0].size(), out->indices[1].size());
   for (const auto& cluster : out->indices) {

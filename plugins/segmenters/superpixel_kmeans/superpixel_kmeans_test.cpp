@@ -185,7 +185,7 @@ TEST(SuperpixelKMeansStage, OutputsKClustersAndRecordsIterations) {
   ASSERT_TRUE(clusters);
   EXPECT_EQ(clusters->indices.size(), 4u);
   EXPECT_EQ(clusters->frame_id, "camera");
-  EXPECT_DOUBLE_EQ(clusters->stamp, 1.5);
+  EXPECT_EQ(clusters->stamp, 1.5);
   std::size_t total = 0;
   for (const auto& c : clusters->indices) total += c.size();
   EXPECT_EQ(total, 1000u - 10u) << "every finite point in one cluster";

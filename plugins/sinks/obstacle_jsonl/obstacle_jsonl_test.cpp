@@ -135,10 +135,7 @@ TEST(ObstacleJsonl, NaNOrInfinityAnywhereIsAnErrorNamingWhere) {
   obs = two_obstacles();
   obs.objects[0].point_ssvs[1].radius = std::numeric_limits<double>::quiet_NaN();
   EXPECT_NE(error_of(obs).find("point-SSV 1 radius"), std::string::npos);
-
-  obs = two_obstacles();
-  obs.stamp = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NE(error_of(obs).find("the stamp is NaN"), std::string::npos);
+  // (A NaN stamp cannot reach the sink: plexus::Stamp refuses NaN where it is made.)
 }
 
 TEST(JsonlFile, CreatesFoldersTruncatesAndAppendsWholeLines) {

@@ -82,7 +82,7 @@ TEST(BaxterScene, TheArmShapesFollowDhPolylineOfTheJointState) {
   for (const double t : {0.0, 1.7, 4.2}) {
     const JointState q = scene.joints_at(t);
     ASSERT_EQ(q.names.size(), 14u);
-    EXPECT_DOUBLE_EQ(q.stamp, t);
+    EXPECT_EQ(q.stamp, t);
     std::vector<ScenePrimitive> shapes;
     scene.primitives_at(t, q, shapes);
     for (const bool left : {true, false}) {
@@ -336,9 +336,9 @@ TEST(BaxterSceneSource, OutputsAnOrganizedVgaFrameJointsLabelsAndTruthAt30Hz) {
   EXPECT_NE(truth->arm("left"), nullptr);
   EXPECT_NE(truth->arm("right"), nullptr);
   source.run();
-  EXPECT_DOUBLE_EQ(source.output<Cloud>("cloud")->stamp, 1.0 / 30.0);
-  EXPECT_DOUBLE_EQ(source.output<JointState>("joints")->stamp, 1.0 / 30.0);
-  EXPECT_DOUBLE_EQ(source.output<CollisionPoints>("truth")->stamp, 1.0 / 30.0);
+  EXPECT_EQ(source.output<Cloud>("cloud")->stamp, 1.0 / 30.0);
+  EXPECT_EQ(source.output<JointState>("joints")->stamp, 1.0 / 30.0);
+  EXPECT_EQ(source.output<CollisionPoints>("truth")->stamp, 1.0 / 30.0);
 }
 
 // The minimum over the frames of one period of the left arm's true clearance.

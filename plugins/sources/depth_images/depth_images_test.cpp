@@ -299,7 +299,7 @@ TEST(DepthImages, ReadsBothPoseFileForms) {
   const auto tum = plexus::sources::read_poses(tmp.path() / "tum.txt");
   ASSERT_EQ(tum.size(), 1u);
   ASSERT_TRUE(tum[0].stamp);
-  EXPECT_DOUBLE_EQ(*tum[0].stamp, 5.0);
+  EXPECT_EQ(*tum[0].stamp, 5.0);
   const Eigen::Vector3d moved = tum[0].world_from_camera * Eigen::Vector3d(1, 0, 0);
   EXPECT_NEAR(moved.x(), 1.0, 1e-6);  // 90° about z: x → y, plus (1, 2, 3)
   EXPECT_NEAR(moved.y(), 3.0, 1e-6);

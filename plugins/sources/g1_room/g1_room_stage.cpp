@@ -219,7 +219,8 @@ class G1RoomSource final : public Stage {
   }
 
   void process(StageContext& ctx) override {
-    const double t = static_cast<double>(ctx.frame()) / rate_hz_;
+    // One time for the frame, the stamp's nanosecond, so every stream's batch ends at it.
+    const double t = Stamp(static_cast<double>(ctx.frame()) / rate_hz_).seconds();
     const auto goal = ctx.input<Goal>("goal");
     if (t > duration_ + 1e-9 || (goal && goal->all_reached)) {
       ctx.end_of_stream();

@@ -92,13 +92,13 @@ TEST(G1Room, BatchesFollowTheRatesAndTheLatency) {
     sim.run();
     ASSERT_TRUE(sim.stamp());
     const double tick = *sim.stamp();
-    EXPECT_NEAR(tick, k / 15.0, 1e-12);
+    EXPECT_EQ(*sim.stamp(), k / 15.0);
     const auto i = sim.output<ImuSamples>("imu");
     const auto o = sim.output<Odometry>("odometry");
     const auto v = sim.output<Odometry>("visual");
     const auto t = sim.output<Odometry>("truth");
     EXPECT_EQ(t->samples.size(), 1u);
-    EXPECT_DOUBLE_EQ(t->samples[0].stamp, tick);
+    EXPECT_EQ(t->samples[0].stamp, tick);
     EXPECT_DOUBLE_EQ(i->to, tick);
     for (const ImuSample& s : i->samples) {
       EXPECT_LE(s.stamp, tick + 1e-9);

@@ -352,9 +352,9 @@ TEST(HuboIngress, TruthOutputsFollowTheParameters) {
   EXPECT_NEAR(truth->samples[0].pose.translation().y(), -0.5, 1e-12);
   const Eigen::Matrix3d r = truth->samples[0].pose.linear();
   EXPECT_NEAR(std::atan2(r(1, 0), r(0, 0)), 10.0 * kDeg, 1e-12);
-  EXPECT_NEAR(*sim.stamp(), 0.0, 1e-12);
+  EXPECT_EQ(*sim.stamp(), 0.0);
   sim.run();
-  EXPECT_NEAR(*sim.stamp(), 1.0 / 30.0, 1e-12);
+  EXPECT_EQ(*sim.stamp(), 1.0 / 30.0);
 }
 
 TEST(HuboIngress, InZoneOnlyWithinTheTargetZone) {

@@ -40,7 +40,7 @@ TEST(JointStates, AStampedFileIsSampledAtTheTicksStamp) {
   auto q = s.output<plexus::JointState>("joints");
   EXPECT_EQ(q->names, (std::vector<std::string>{"left_s0", "left_s1"}));
   EXPECT_EQ(q->positions, (std::vector<double>{0.11, -0.41}));
-  EXPECT_DOUBLE_EQ(q->stamp, 10.01);
+  EXPECT_EQ(q->stamp, 10.01);
   EXPECT_EQ(s.stamp(), 10.01);
   s.set_tick_stamp(10.0151);  // nearer the third row
   s.run();

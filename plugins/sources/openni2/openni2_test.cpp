@@ -146,7 +146,7 @@ TEST_F(OpenNI2Test, FirstFrameMatchesOpenNIDirectRead) {
   const cv::Mat d(480, 640, CV_16UC1, const_cast<void*>(raw_depth.getData()),
                   static_cast<std::size_t>(raw_depth.getStrideInBytes()));
   EXPECT_EQ(cv::countNonZero(d != depth->depth), 0);
-  EXPECT_DOUBLE_EQ(depth->stamp, raw_depth.getTimestamp() * 1e-6);
+  EXPECT_EQ(depth->stamp, raw_depth.getTimestamp() * 1e-6);
   const cv::Mat rgb(480, 640, CV_8UC3, const_cast<void*>(raw_color.getData()),
                     static_cast<std::size_t>(raw_color.getStrideInBytes()));
   std::vector<cv::Mat> rgb_planes, bgr_planes;
@@ -177,7 +177,7 @@ TEST_F(OpenNI2Test, OneFilePlaysInOneStageAtATime) {
   StageHarness again("openni2", file_params(dir / "test.oni"));
   again.run();
   const auto depth = again.output<plexus::DepthImage>("depth");
-  EXPECT_DOUBLE_EQ(depth->stamp, first_depth->stamp);  // from the start again
+  EXPECT_EQ(depth->stamp, first_depth->stamp);  // from the start again
   EXPECT_EQ(cv::countNonZero(depth->depth != first_depth->depth), 0);
 }
 

@@ -729,7 +729,7 @@ TEST_F(TempDir, SourceLoopsAroundWithGrowingStamps) {
     ASSERT_FALSE(source.ended()) << i;
     const auto cloud = source.output<plexus::Cloud>("cloud");
     EXPECT_EQ(cloud->points[0].x, ids[i]) << i;
-    EXPECT_DOUBLE_EQ(cloud->stamp, static_cast<double>(i) / 30.0) << i;
+    EXPECT_EQ(cloud->stamp, static_cast<double>(i) / 30.0) << i;
   }
   EXPECT_EQ(source.results().counters().at("frames"), 5);
 }
@@ -739,9 +739,9 @@ TEST_F(TempDir, SourceStampsFollowRate) {
   write_tagged("1.pcd", 1);
   StageHarness source("pcd_sequence", params("rate_hz: 200"));
   source.run();
-  EXPECT_DOUBLE_EQ(source.output<plexus::Cloud>("cloud")->stamp, 0.0);
+  EXPECT_EQ(source.output<plexus::Cloud>("cloud")->stamp, 0.0);
   source.run();
-  EXPECT_DOUBLE_EQ(source.output<plexus::Cloud>("cloud")->stamp, 1.0 / 200.0);
+  EXPECT_EQ(source.output<plexus::Cloud>("cloud")->stamp, 1.0 / 200.0);
 }
 
 TEST_F(TempDir, SourcePosesWithStamps) {
@@ -761,8 +761,8 @@ TEST_F(TempDir, SourcePosesWithStamps) {
     source.run();
     const auto pose = source.output<plexus::Pose>("pose");
     const auto cloud = source.output<plexus::Cloud>("cloud");
-    EXPECT_DOUBLE_EQ(pose->stamp, stamps[i]) << i;
-    EXPECT_DOUBLE_EQ(cloud->stamp, stamps[i]) << i;
+    EXPECT_EQ(pose->stamp, stamps[i]) << i;
+    EXPECT_EQ(cloud->stamp, stamps[i]) << i;
     EXPECT_EQ(pose->frame_id, plexus::kWorldFrame);
     EXPECT_EQ(pose->sensor_frame_id, "camera");
     EXPECT_NO_THROW(plexus::require_valid(*pose, "test"));
@@ -782,11 +782,11 @@ TEST_F(TempDir, SourcePosesWithoutStamps) {
   write_file(dir_ / "poses.txt", "1 0 0 0 0 0 1\n0 1 0 0 0 0 1\n");
   StageHarness source("pcd_sequence", params("poses: '" + (dir_ / "poses.txt").string() + "'"));
   source.run();
-  EXPECT_DOUBLE_EQ(source.output<plexus::Pose>("pose")->stamp, 0.0);
+  EXPECT_EQ(source.output<plexus::Pose>("pose")->stamp, 0.0);
   EXPECT_TRUE(source.output<plexus::Pose>("pose")->world_from_sensor.translation().isApprox(
       Eigen::Vector3d(1, 0, 0)));
   source.run();
-  EXPECT_DOUBLE_EQ(source.output<plexus::Pose>("pose")->stamp, 1.0 / 30.0);
+  EXPECT_EQ(source.output<plexus::Pose>("pose")->stamp, 1.0 / 30.0);
   EXPECT_TRUE(source.output<plexus::Pose>("pose")->world_from_sensor.translation().isApprox(
       Eigen::Vector3d(0, 1, 0)));
 }
@@ -928,8 +928,8 @@ TEST_F(TempDir, Lepp3PosesMatchFramesByNumberTransposedAndOrthonormal) {
     EXPECT_EQ(pose->frame_id, plexus::kWorldFrame);
     EXPECT_EQ(pose->sensor_frame_id, "camera");
     // Stamps from the frame count (the file's stamps are all 1), growing across laps.
-    EXPECT_DOUBLE_EQ(pose->stamp, i / 30.0) << i;
-    EXPECT_DOUBLE_EQ(cloud->stamp, pose->stamp);
+    EXPECT_EQ(pose->stamp, i / 30.0) << i;
+    EXPECT_EQ(cloud->stamp, pose->stamp);
     const Eigen::Matrix3d rotation = pose->world_from_sensor.linear();
     EXPECT_LT(orthonormality_error(rotation), 1e-9);
     EXPECT_NEAR(rotation.determinant(), 1.0, 1e-9);
@@ -1113,7 +1113,7 @@ TEST(PcdSequenceSource, Lepp3LolaPlatformIsHorizontalUnderTheCamera) {
     const auto cloud = source.output<plexus::Cloud>("cloud");
     const auto pose = source.output<plexus::Pose>("pose");
     ASSERT_TRUE(pose);
-    EXPECT_DOUBLE_EQ(pose->stamp, frame / 30.0);
+    EXPECT_EQ(pose->stamp, frame / 30.0);
     const Eigen::Matrix3d rotation = pose->world_from_sensor.linear();
     EXPECT_LT(orthonormality_error(rotation), 1e-9);
     EXPECT_NEAR(rotation.determinant(), 1.0, 1e-9);

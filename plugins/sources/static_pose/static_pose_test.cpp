@@ -38,7 +38,7 @@ TEST(StaticPose, StampsFollowTheRateAndParamsAreChecked) {
   plexus::testing::StageHarness s("static_pose", "{rate_hz: 10}");
   s.run();
   s.run();
-  EXPECT_DOUBLE_EQ(s.output<plexus::Pose>("pose")->stamp, 0.1);
+  EXPECT_EQ(s.output<plexus::Pose>("pose")->stamp, 0.1);
   EXPECT_THROW(plexus::testing::StageHarness("static_pose", "{position: [1, 2]}"), plexus::Error);
   EXPECT_THROW(plexus::testing::StageHarness("static_pose", "{roll_pitch_yaw: [0, 400, 0]}"),
                plexus::Error);

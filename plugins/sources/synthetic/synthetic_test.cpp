@@ -337,8 +337,8 @@ TEST(SyntheticSource, DefaultsGiveAnOrganizedVgaFrameWithGroundTruth) {
   const std::uint32_t max_label = *std::max_element(labels->values.begin(), labels->values.end());
   EXPECT_EQ(max_label, 9u);
   source.run();
-  EXPECT_DOUBLE_EQ(source.output<Cloud>("cloud")->stamp, 1.0 / 30.0);
-  EXPECT_DOUBLE_EQ(source.output<Labels>("labels")->stamp, 1.0 / 30.0);
+  EXPECT_EQ(source.output<Cloud>("cloud")->stamp, 1.0 / 30.0);
+  EXPECT_EQ(source.output<Labels>("labels")->stamp, 1.0 / 30.0);
 }
 
 TEST(SyntheticSource, ThePoseWalksForwardAtWalkSpeedAtCameraHeight) {
@@ -349,7 +349,7 @@ TEST(SyntheticSource, ThePoseWalksForwardAtWalkSpeedAtCameraHeight) {
     EXPECT_NEAR(pose->world_from_sensor.translation().x(), k * 0.5 / 10.0, 1e-12);
     EXPECT_NEAR(pose->world_from_sensor.translation().y(), 0.0, 1e-12);
     EXPECT_NEAR(pose->world_from_sensor.translation().z(), 1.75, 1e-12);
-    EXPECT_DOUBLE_EQ(pose->stamp, k / 10.0);
+    EXPECT_EQ(pose->stamp, k / 10.0);
     // The optical axis points forward and 40° down.
     const Eigen::Vector3d forward = pose->world_from_sensor.linear().col(2);
     EXPECT_NEAR(forward.x(), std::cos(40.0 * kPi / 180), 1e-12);
@@ -369,7 +369,7 @@ TEST(SyntheticSource, TheCrossingObjectMovesByCrossingSpeedOverRatePerFrame) {
   const SceneObject& b = second->objects.back();
   EXPECT_NEAR(b.center.y() - a.center.y(), -0.6 / 20.0, 1e-12);
   EXPECT_NEAR(b.center.x() - a.center.x(), 0.0, 1e-12);
-  EXPECT_DOUBLE_EQ(second->stamp, 1.0 / 20.0);
+  EXPECT_EQ(second->stamp, 1.0 / 20.0);
   for (std::size_t i = 0; i + 1 < first->objects.size(); ++i)
     EXPECT_EQ(first->objects[i].center, second->objects[i].center) << "static object " << i;
 }

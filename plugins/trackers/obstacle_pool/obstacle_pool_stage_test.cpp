@@ -63,8 +63,8 @@ TEST(ObstaclePoolStage, OutputsAllAndRealInTheWorldFrameWithTheInputStamp) {
   ASSERT_TRUE(all && real);
   EXPECT_EQ(all->frame_id, "world");
   EXPECT_EQ(real->frame_id, "world");
-  EXPECT_DOUBLE_EQ(all->stamp, 6 / 30.0);
-  EXPECT_DOUBLE_EQ(real->stamp, 6 / 30.0);
+  EXPECT_EQ(all->stamp, 6 / 30.0);
+  EXPECT_EQ(real->stamp, 6 / 30.0);
   ASSERT_EQ(all->objects.size(), 2u);
   EXPECT_EQ(all->objects[0].id, 1);
   EXPECT_EQ(all->objects[0].state, ObstacleState::real);

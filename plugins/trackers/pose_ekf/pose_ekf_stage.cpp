@@ -197,7 +197,7 @@ class PoseEkfStage final : public plexus::Stage {
       if (!finite(s)) fail(at("odometry sample holds a NaN or infinity", s.stamp));
       const std::optional<double> previous = last_odometry_;
       require_forward("odometry", s.stamp, last_odometry_);
-      latest = std::max(latest, s.stamp);
+      latest = std::max(latest, s.stamp.seconds());
       if (s.has_twist) {
         const double var_v = s.twist_covariance(0, 0) > 0
                                  ? s.twist_covariance(0, 0)
@@ -225,7 +225,7 @@ class PoseEkfStage final : public plexus::Stage {
       if (!std::isfinite(s.stamp) || !s.angular_velocity.allFinite())
         fail(at("imu sample holds a NaN or infinity", s.stamp));
       require_forward("imu", s.stamp, last_imu_);
-      latest = std::max(latest, s.stamp);
+      latest = std::max(latest, s.stamp.seconds());
       measurements_.push_back(PoseEkfMeasurement::yaw_rate(
           s.stamp, s.angular_velocity.z(), noise_.gyro_sigma * noise_.gyro_sigma));
     }
@@ -238,7 +238,7 @@ class PoseEkfStage final : public plexus::Stage {
       if (!finite(s)) fail(at("visual sample holds a NaN or infinity", s.stamp));
       if (!s.has_pose) fail(at("visual sample has no pose", s.stamp));
       require_forward("visual", s.stamp, last_visual_);
-      latest = std::max(latest, s.stamp);
+      latest = std::max(latest, s.stamp.seconds());
       const int idx[3] = {0, 1, 5};  // x, y, yaw of (x, y, z, roll, pitch, yaw)
       Eigen::Matrix3d R;
       for (int i = 0; i < 3; ++i)

@@ -65,7 +65,7 @@ void follows_the_motion(const std::string& params, double max_t, double max_r) {
     const auto pose = odo.output<Pose>("pose");
     EXPECT_EQ(pose->frame_id, "odom");
     EXPECT_EQ(pose->sensor_frame_id, "camera");
-    EXPECT_DOUBLE_EQ(pose->stamp, i / 30.0);
+    EXPECT_EQ(pose->stamp, i / 30.0);
     const Eigen::Isometry3d e = motion(i).inverse() * pose->world_from_sensor;
     if (i == 0) {
       EXPECT_TRUE(e.isApprox(Eigen::Isometry3d::Identity())) << "starts at identity";

@@ -59,7 +59,7 @@ SyntheticRun run_synthetic(int frames, Motion motion, const std::string& params 
     const auto pose = vo.output<Pose>("pose");
     EXPECT_EQ(pose->frame_id, "odom");
     EXPECT_EQ(pose->sensor_frame_id, "camera");
-    EXPECT_DOUBLE_EQ(pose->stamp, i / 30.0);
+    EXPECT_EQ(pose->stamp, i / 30.0);
     EXPECT_TRUE(pose->covariance.allFinite());
     const Eigen::Isometry3d error = truth.inverse() * pose->world_from_sensor;
     out.max_translation_error = std::max(out.max_translation_error, error.translation().norm());

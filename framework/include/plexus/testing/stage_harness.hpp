@@ -55,9 +55,11 @@ class StageHarness {
   Results& results();
   std::int64_t frame() const;  // ticks run so far
   // What StageContext::tick_stamp() returns from the next run() on (a pipeline's clock).
-  void set_tick_stamp(std::optional<double> seconds);
+  void set_tick_stamp(std::optional<Stamp> stamp);
+  // From the next run() on, StageContext::stop_requested() is true (Ctrl-C during a wait).
+  void request_stop();
   // The stamp a source set with set_stamp() on the last tick; nullopt when it set none.
-  std::optional<double> stamp() const;
+  std::optional<Stamp> stamp() const;
 
  private:
   void set_raw_input(const std::string& port, const char* type, std::shared_ptr<const void> v);

@@ -15,13 +15,14 @@
 
 #include "plexus/frames.hpp"
 #include "plexus/port_type.hpp"
+#include "plexus/stamp.hpp"
 
 namespace plexus {
 
 struct Cloud {
   pcl::PointCloud<pcl::PointXYZ> points;
   std::string frame_id;
-  double stamp = 0.0;  // seconds
+  Stamp stamp;
 
   bool organized() const { return points.height > 1; }
   std::size_t size() const { return points.size(); }

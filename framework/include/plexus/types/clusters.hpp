@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "plexus/port_type.hpp"
+#include "plexus/stamp.hpp"
 #include "plexus/types/cloud.hpp"
 
 namespace plexus {
@@ -36,7 +37,7 @@ struct Clusters {
   std::vector<std::vector<int>> indices;
   std::vector<std::array<double, 4>> planes;
   std::string frame_id;
-  double stamp = 0.0;
+  Stamp stamp;
 };
 
 }  // namespace plexus

@@ -16,6 +16,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "plexus/port_type.hpp"
+#include "plexus/stamp.hpp"
 
 namespace plexus {
 
@@ -29,14 +30,14 @@ struct DepthImage {
   double depth_scale = 1000;  // units per metre for CV_16UC1; ignored for CV_32FC1
   PinholeIntrinsics intrinsics;
   std::string frame_id = "camera";
-  double stamp = 0.0;
+  Stamp stamp;
 };
 
 struct ColorImage {
   cv::Mat image;  // CV_8UC3, BGR (OpenCV's order)
   PinholeIntrinsics intrinsics;
   std::string frame_id = "camera";
-  double stamp = 0.0;
+  Stamp stamp;
 };
 
 }  // namespace plexus

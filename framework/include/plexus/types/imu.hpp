@@ -15,11 +15,12 @@
 #include <Eigen/Core>
 
 #include "plexus/port_type.hpp"
+#include "plexus/stamp.hpp"
 
 namespace plexus {
 
 struct ImuSample {
-  double stamp = 0.0;                                           // seconds
+  Stamp stamp;
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();   // rad/s, in the IMU frame
   Eigen::Vector3d linear_acceleration = Eigen::Vector3d::Zero();  // m/s², gravity included
 };

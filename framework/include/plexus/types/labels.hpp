@@ -10,13 +10,14 @@
 #include <vector>
 
 #include "plexus/port_type.hpp"
+#include "plexus/stamp.hpp"
 
 namespace plexus {
 
 struct Labels {
   std::vector<std::uint32_t> values;
   std::string frame_id;
-  double stamp = 0.0;
+  Stamp stamp;
 };
 
 }  // namespace plexus

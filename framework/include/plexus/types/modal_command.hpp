@@ -15,6 +15,7 @@
 #include <string>
 
 #include "plexus/port_type.hpp"
+#include "plexus/stamp.hpp"
 
 namespace plexus {
 
@@ -31,7 +32,7 @@ struct ModalCommand {
   ModalKind kind = ModalKind::stop;
   double amount = 0.0;
   std::string frame_id = "base";
-  double stamp = 0.0;
+  Stamp stamp;
 };
 
 }  // namespace plexus

@@ -18,6 +18,7 @@
 #include <Eigen/Geometry>
 
 #include "plexus/port_type.hpp"
+#include "plexus/stamp.hpp"
 
 namespace plexus {
 
@@ -46,7 +47,7 @@ struct Path {
   double length = 0.0;  // metres along the poses
   double cost = 0.0;    // the planner's cost of it (its own units; see the planner)
   std::string frame_id = "world";
-  double stamp = 0.0;
+  Stamp stamp;
 };
 
 // Where to go: one waypoint of a list, and when it counts as reached.
@@ -57,7 +58,7 @@ struct Goal {
   int count = 1;            // how many the list has
   bool all_reached = false; // the last one is reached: the list is done (pose is the last)
   std::string frame_id = "world";
-  double stamp = 0.0;
+  Stamp stamp;
 };
 
 // A velocity command, as geometry_msgs/Twist: in the robot's base frame (x forward, z up).
@@ -65,7 +66,7 @@ struct Twist {
   Eigen::Vector3d linear = Eigen::Vector3d::Zero();   // m/s
   Eigen::Vector3d angular = Eigen::Vector3d::Zero();  // rad/s
   std::string frame_id = "base";
-  double stamp = 0.0;
+  Stamp stamp;
 };
 
 }  // namespace plexus

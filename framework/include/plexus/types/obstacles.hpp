@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "plexus/port_type.hpp"
+#include "plexus/stamp.hpp"
 
 namespace plexus {
 
@@ -45,7 +46,7 @@ struct Obstacle {
 struct Obstacles {
   std::vector<Obstacle> objects;
   std::string frame_id = "world";
-  double stamp = 0.0;
+  Stamp stamp;
 };
 
 }  // namespace plexus

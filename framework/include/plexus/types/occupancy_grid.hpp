@@ -22,6 +22,7 @@
 #include <Eigen/Core>
 
 #include "plexus/port_type.hpp"
+#include "plexus/stamp.hpp"
 
 namespace plexus {
 
@@ -48,7 +49,7 @@ struct OccupancyGrid {
   std::vector<std::int8_t> cells;   // width * height: -1 unknown, else 0..100
   std::vector<std::uint8_t> cost;   // empty, or width * height costmap values (see above)
   std::string frame_id = "world";
-  double stamp = 0.0;
+  Stamp stamp;
 
   // A grid of unknown cells.
   static OccupancyGrid unknown(int width, int height, double resolution, double origin_x,

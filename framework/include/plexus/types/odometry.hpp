@@ -19,11 +19,12 @@
 #include <Eigen/StdVector>
 
 #include "plexus/port_type.hpp"
+#include "plexus/stamp.hpp"
 
 namespace plexus {
 
 struct OdometrySample {
-  double stamp = 0.0;  // seconds
+  Stamp stamp;
   bool has_pose = true;
   // frame_id from child_frame_id: the robot's base in the odometry's frame.
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();

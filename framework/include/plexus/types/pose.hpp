@@ -14,6 +14,7 @@
 
 #include "plexus/frames.hpp"
 #include "plexus/port_type.hpp"
+#include "plexus/stamp.hpp"
 
 namespace plexus {
 
@@ -22,7 +23,7 @@ struct Pose {
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
   std::string frame_id = "world";  // the parent frame
   std::string sensor_frame_id;     // the child frame, e.g. "camera"
-  double stamp = 0.0;
+  Stamp stamp;
 
   EIGEN_MAKE_ALIGNED_OPERATOR_NEW
 };

@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 
 #include "plexus/port_type.hpp"
+#include "plexus/stamp.hpp"
 
 namespace plexus {
 
@@ -30,7 +31,7 @@ namespace plexus {
 struct JointState {
   std::vector<std::string> names;
   std::vector<double> positions;  // positions[i] is joint names[i]
-  double stamp = 0.0;             // seconds
+  Stamp stamp;
 
   // The position of `name`; nullopt when the state has no such joint.
   std::optional<double> position(std::string_view name) const;
@@ -56,7 +57,7 @@ struct SkeletonChain {
 struct Skeleton {
   std::vector<SkeletonChain> chains;
   std::string frame_id;
-  double stamp = 0.0;
+  Stamp stamp;
 
   // The chain called `name`; nullptr when there is none.
   const SkeletonChain* chain(std::string_view name) const;
@@ -78,7 +79,7 @@ struct SphereChain {
 struct SphereModel {
   std::vector<SphereChain> chains;
   std::string frame_id;
-  double stamp = 0.0;
+  Stamp stamp;
 
   const SphereChain* chain(std::string_view name) const;
 };
@@ -103,7 +104,7 @@ struct ArmCollision {
 struct CollisionPoints {
   std::vector<ArmCollision> arms;
   std::string frame_id;
-  double stamp = 0.0;
+  Stamp stamp;
 
   const ArmCollision* arm(std::string_view chain) const;
 };

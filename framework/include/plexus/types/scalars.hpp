@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "plexus/port_type.hpp"
+#include "plexus/stamp.hpp"
 
 namespace plexus {
 
@@ -20,7 +21,7 @@ struct PointScalars {
   std::string quantity;  // what the values are, e.g. "distance to the skeleton"
   std::string unit;      // "m", "" for a pure number
   std::string frame_id;
-  double stamp = 0.0;
+  Stamp stamp;
 };
 
 }  // namespace plexus
