@@ -2,6 +2,7 @@
 #include "process.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,14 +10,16 @@
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
+#include <thread>
 
 namespace plexus::test {
 
-namespace {
-std::string slurp(const std::string& path) {
+std::string file_contents(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
+
+namespace {
 std::string temp_name(const char* tag) {
   std::string pattern = "/tmp/plexus_e2e_" + std::string(tag) + "_XXXXXX";
   const int fd = ::mkstemp(pattern.data());
@@ -53,17 +56,51 @@ Process start_process(const std::vector<std::string>& argv, const std::vector<st
   return p;
 }
 
-ProcessResult wait_process(const Process& p) {
-  int status = 0;
-  ::waitpid(p.pid, &status, 0);
+namespace {
+ProcessResult collect(const Process& p, int status) {
   ProcessResult r;
   if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
   if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
-  r.out = slurp(p.out_file);
-  r.err = slurp(p.err_file);
+  r.out = file_contents(p.out_file);
+  r.err = file_contents(p.err_file);
   ::unlink(p.out_file.c_str());
   ::unlink(p.err_file.c_str());
   return r;
+}
+}  // namespace
+
+ProcessResult wait_process(const Process& p) {
+  int status = 0;
+  ::waitpid(p.pid, &status, 0);
+  return collect(p, status);
+}
+
+ProcessResult wait_process_for(const Process& p, std::chrono::milliseconds limit,
+                               bool& killed) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  int status = 0;
+  killed = false;
+  while (::waitpid(p.pid, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      ::kill(p.pid, SIGKILL);
+      ::waitpid(p.pid, &status, 0);
+      killed = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return collect(p, status);
+}
+
+ChildProcess::~ChildProcess() {
+  if (reaped_ || process_.pid <= 0) return;
+  ::kill(process_.pid, SIGKILL);
+  wait_process(process_);
+}
+
+ProcessResult ChildProcess::wait_for(std::chrono::milliseconds limit, bool& killed) {
+  reaped_ = true;
+  return wait_process_for(process_, limit, killed);
 }
 
 ProcessResult run_process(const std::vector<std::string>& argv,

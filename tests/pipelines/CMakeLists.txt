@@ -37,3 +37,12 @@ if(TARGET plexus_ros2)
     ${PROJECT_SOURCE_DIR}/plugins/sources/pcd_sequence)
   target_compile_definitions(ros2_lola_test PRIVATE PLEXUS_EXE="$<TARGET_FILE:plexus_cli>")
 endif()
+# pipelines/lola_split_a.yaml + lola_split_b.yaml: two CLI processes over DDS on loopback against
+# the one-process lola_recording.yaml run; only when the ros2 plugin is built.
+if(TARGET plexus_ros2)
+  plexus_add_test(NAME lola_split_test SOURCES lola_split_test.cpp
+    ${PROJECT_SOURCE_DIR}/tests/e2e/process.cpp
+    LIBRARIES plexus_ros2_dds nlohmann_json::nlohmann_json)
+  target_include_directories(lola_split_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/e2e)
+  target_compile_definitions(lola_split_test PRIVATE PLEXUS_EXE="$<TARGET_FILE:plexus_cli>")
+endif()

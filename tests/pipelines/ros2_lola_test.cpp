@@ -7,9 +7,6 @@
 // visualization_msgs/MarkerArray and checks it against the JSONL of the same run; that JSONL
 // must equal the one of a one-process run of the same chain fed from the files
 // (lola_recording.yaml). The child inherits PLEXUS_PLUGIN_PATH from ctest.
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -61,37 +58,6 @@ struct Frame {
   Eigen::Isometry3d world_from_camera;
 };
 
-// Kills the child if a check returns early, so nothing outlives the test.
-struct ChildGuard {
-  plexus::test::Process process;
-  bool waited = false;
-  ~ChildGuard() {
-    if (!waited && process.pid > 0) {
-      ::kill(process.pid, SIGKILL);
-      plexus::test::wait_process(process);
-    }
-  }
-};
-
-// Waits for the child at most `limit`, then kills it.
-plexus::test::ProcessResult wait_bounded(ChildGuard& child, std::chrono::seconds limit) {
-  const auto deadline = Clock::now() + limit;
-  int status = 0;
-  while (::waitpid(child.process.pid, &status, WNOHANG) == 0) {
-    if (Clock::now() > deadline) {
-      ::kill(child.process.pid, SIGKILL);
-      ADD_FAILURE() << "plexus run did not end within " << limit.count() << " s: killed";
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  // The child is reaped now (or killed); wait_process collects its output files.
-  child.waited = true;
-  plexus::test::ProcessResult r = plexus::test::wait_process(child.process);
-  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  return r;
-}
-
 bool wait_until(const std::function<bool()>& done, std::chrono::seconds limit) {
   const auto deadline = Clock::now() + limit;
   while (!done()) {
@@ -107,11 +73,6 @@ std::vector<nlohmann::json> read_jsonl(const fs::path& file) {
   for (std::string line; std::getline(in, line);)
     if (!line.empty()) lines.push_back(nlohmann::json::parse(line));
   return lines;
-}
-
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 dds_qos_t* reliable_keep_all() {
@@ -215,7 +176,7 @@ TEST(Ros2Lola, IndependentPublisherToMarkerArrayMatchesTheJsonl) {
 
   const fs::path out = scratch.path() / "ros2";
   const std::string d = std::to_string(domain);
-  ChildGuard child{plexus::test::start_process(
+  plexus::test::ChildProcess child(plexus::test::start_process(
       {PLEXUS_EXE, "run", (kSource / "pipelines" / "ros2_lola.yaml").string(), "--out",
        out.string(), "--quiet",
        "--set", "source.topic=" + points_topic, "--set", "source.pose_topic=" + pose_topic,
@@ -225,7 +186,7 @@ TEST(Ros2Lola, IndependentPublisherToMarkerArrayMatchesTheJsonl) {
        "--set", "tf.topic=" + tf_topic,
        "--set", "source.domain=" + d, "--set", "markers.domain=" + d, "--set", "tf.domain=" + d,
        "--set", "source.cyclonedds_config=loopback", "--set", "markers.cyclonedds_config=loopback",
-       "--set", "tf.cyclonedds_config=loopback"})};
+       "--set", "tf.cyclonedds_config=loopback"}));
 
   // Publish only once the pipeline's readers matched (nothing lost to discovery).
   auto matched = [](dds_entity_t writer) {
@@ -302,7 +263,9 @@ TEST(Ros2Lola, IndependentPublisherToMarkerArrayMatchesTheJsonl) {
     }
     dds_return_loan(markers_reader, samples, n);
   }
-  const auto result = wait_bounded(child, std::chrono::seconds(30));
+  bool killed = false;
+  const auto result = child.wait_for(std::chrono::seconds(30), killed);
+  ASSERT_FALSE(killed) << "plexus run did not end within 30 s: killed";
   ASSERT_EQ(result.exit_code, 0) << result.err;
   ASSERT_EQ(static_cast<int>(arrays.size()), kFrames) << "MarkerArrays received";
 
@@ -356,7 +319,8 @@ TEST(Ros2Lola, IndependentPublisherToMarkerArrayMatchesTheJsonl) {
        reference.string(), "--quiet", "--set", "frames=" + std::to_string(kFrames), "--set",
        "source.rate_hz=10", "--set", "pictures.enabled=false"});
   ASSERT_EQ(ref.exit_code, 0) << ref.err;
-  EXPECT_EQ(slurp(out / "obstacles.jsonl"), slurp(reference / "obstacles.jsonl"))
+  EXPECT_EQ(plexus::test::file_contents(out / "obstacles.jsonl"),
+            plexus::test::file_contents(reference / "obstacles.jsonl"))
       << "the DDS run's obstacles differ from the one-process run's";
   std::cout << "ros2_lola: " << arrays.size() << " MarkerArrays, " << markers_checked
             << " markers checked against the JSONL\n";

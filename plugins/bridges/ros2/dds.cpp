@@ -188,6 +188,13 @@ std::uint32_t WriterBase::matched_readers() const {
   return status.current_count;
 }
 
+bool WriterBase::wait_for_acks(std::chrono::milliseconds timeout) const {
+  const dds_return_t rc = dds_wait_for_acks(writer_.get(), DDS_MSECS(timeout.count()));
+  if (rc == DDS_RETCODE_TIMEOUT) return false;
+  if (rc < 0) fail("cannot wait for acknowledgements", dds_topic_, rc);
+  return true;
+}
+
 bool WriterBase::wait_for_readers(std::uint32_t count, std::chrono::milliseconds timeout,
                                   const StopRequested& stop) const {
   return wait_for_count([this] { return matched_readers(); }, count, timeout, stop);

@@ -95,6 +95,10 @@ class WriterBase {
   bool wait_for_readers(std::uint32_t count, std::chrono::milliseconds timeout,
                         const StopRequested& stop = {}) const;
   std::uint32_t matched_readers() const;
+  // Waits until every matched reliable reader acknowledged everything written (best-effort
+  // readers acknowledge nothing and are not waited for); false when `timeout` passed first.
+  // A process that exits right after its last write would otherwise lose what is in flight.
+  bool wait_for_acks(std::chrono::milliseconds timeout) const;
   const std::string& dds_topic() const { return dds_topic_; }
 
  protected:

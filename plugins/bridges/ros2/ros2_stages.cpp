@@ -259,8 +259,9 @@ class Ros2Out final : public Stage {
     b.doc(std::string("Publishes its input on a ROS 2 topic as ") + Kind::kDoc +
           ". With wait_for_subscribers > 0 the first write waits until that many subscribers "
           "matched (at most subscriber_timeout, else an error), so a pipeline split across "
-          "processes loses no first frame. A value ROS cannot carry (a negative stamp) is an "
-          "error.")
+          "processes loses no first frame; with qos reliable_keep_all the end of the run waits "
+          "(at most subscriber_timeout) until the subscribers acknowledged every message. A "
+          "value ROS cannot carry (a negative stamp) is an error.")
         .template input<typename Kind::Input>(Kind::kPort, Kind::kDoc);
     add_common_params(b, Kind::kDefaultQos, "frames sent as plexus names them");
     b.param(ParamSpec::integer("wait_for_subscribers", 0)
@@ -269,7 +270,8 @@ class Ros2Out final : public Stage {
         .param(ParamSpec::real("subscriber_timeout", 10.0)
                    .unit("s")
                    .range(0.0, 3600.0)
-                   .doc("how long the first write waits for them"))
+                   .doc("how long the first write waits for them; with reliable_keep_all also how "
+                        "long the end of the run waits for their acknowledgements"))
         .check(check_by_throwing(&read_common_params));
     return b.build();
   }
@@ -302,6 +304,17 @@ class Ros2Out final : public Stage {
     writer_->write(*msg);
     ctx.results().count("published");
     ctx.results().set("dds_topic", writer_->dds_topic());
+  }
+
+  // reliable_keep_all promises that nothing is lost: a process that exits after its last write
+  // would take the samples not yet acknowledged with it (a split pipeline's last frames), so
+  // the end of the run waits for the subscribers' acknowledgements, at most subscriber_timeout.
+  void finish(Results& results) override {
+    if (!writer_ || params_.qos != QosProfile::reliable_keep_all) return;
+    if (!writer_->wait_for_acks(subscriber_timeout_))
+      throw Error(std::string(Kind::kType) + ": subscribers on " + writer_->dds_topic() +
+                  " did not acknowledge every message within subscriber_timeout");
+    results.set("acknowledged", "all");
   }
 
  private:

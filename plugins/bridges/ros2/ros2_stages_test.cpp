@@ -121,6 +121,36 @@ TEST(Ros2Stages, SinkWaitingForAbsentSubscriberIsAnError) {
   EXPECT_THROW(out.run(), plexus::Error);
 }
 
+// reliable_keep_all: the end of the run (finish) waits for the subscriber's acknowledgements,
+// so a split pipeline's publishing process cannot exit with its last frames in flight; other
+// QoS do not wait.
+TEST(Ros2Stages, KeepAllSinkFinishesOnceEverythingWasAcknowledged) {
+  const std::uint32_t domain = unique_test_domain();
+  const std::string topic = unique_test_topic("keep_all");
+  StageHarness out("ros2_pose_out", "{" + common(domain, topic, "reliable_keep_all") +
+                                        ", wait_for_subscribers: 1, subscriber_timeout: 5}");
+  StageHarness plain("ros2_pose_out", "{" + common(domain, unique_test_topic("plain"), "reliable") +
+                                          "}");
+  Participant test_side(domain);
+  Reader<geometry_msgs_msg_dds__PoseStamped_> poses(
+      test_side, topic, geometry_msgs_msg_dds__PoseStamped__desc, QosProfile::reliable_keep_all);
+  for (int i = 0; i < 3; ++i) {
+    out.set_input("pose", make_pose(10.0 + i, 0.5 * i, "world"));
+    out.run();
+  }
+  out.finish();
+  EXPECT_EQ(std::get<std::string>(out.results().summaries().at("acknowledged")), "all");
+  for (int i = 0; i < 3; ++i) {
+    auto msg = poses.take(kTake);
+    ASSERT_TRUE(msg.has_value()) << "pose " << i << " of 3";
+    EXPECT_EQ((*msg)->header.stamp.sec, 10 + i);
+  }
+  plain.set_input("pose", make_pose(1.0, 0.0, "world"));
+  plain.run();
+  plain.finish();
+  EXPECT_EQ(plain.results().summaries().count("acknowledged"), 0u);
+}
+
 TEST(Ros2Stages, MarkersKeepTheirTrackerAcrossFrames) {
   const std::uint32_t domain = unique_test_domain();
   const std::string topic = unique_test_topic("markers");
