@@ -54,4 +54,6 @@ endif()
 plexus_add_plugin(NAME ros2 SOURCES ros2_stages.cpp LIBRARIES plexus_ros2_dds)
 if(PLEXUS_BUILD_TESTS)
   plexus_add_test(NAME ros2_stages_test SOURCES ros2_stages_test.cpp LIBRARIES plexus_ros2_dds)
+  plexus_add_test(NAME ros2_topic_in_test SOURCES ros2_topic_in_test.cpp
+                  LIBRARIES plexus_ros2_dds)
 endif()

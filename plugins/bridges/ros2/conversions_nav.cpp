@@ -440,9 +440,9 @@ Owned<tf2_msgs_msg_dds__TFMessage_> to_tf_message(const std::vector<Pose>& poses
   return out;
 }
 
-std::optional<Pose> find_transform(const tf2_msgs_msg_dds__TFMessage_& msg,
-                                   const std::string& parent, const std::string& child) {
-  std::optional<Pose> best;
+std::vector<StampedPose> transforms_between(const tf2_msgs_msg_dds__TFMessage_& msg,
+                                            const std::string& parent, const std::string& child) {
+  std::vector<StampedPose> found;
   if (msg.transforms._length > 0 && msg.transforms._buffer == nullptr)
     fail("tf2_msgs/TFMessage", "transforms", "no buffer");
   for (std::uint32_t i = 0; i < msg.transforms._length; ++i) {
@@ -459,8 +459,16 @@ std::optional<Pose> find_transform(const tf2_msgs_msg_dds__TFMessage_& msg,
       pose.frame_id = parent;
       pose.sensor_frame_id = child;
     }
-    if (!best || pose.stamp > best->stamp) best = std::move(pose);
+    found.push_back({t.header.stamp, std::move(pose)});
   }
+  return found;
+}
+
+std::optional<Pose> find_transform(const tf2_msgs_msg_dds__TFMessage_& msg,
+                                   const std::string& parent, const std::string& child) {
+  std::optional<Pose> best;
+  for (StampedPose& t : transforms_between(msg, parent, child))
+    if (!best || t.pose.stamp > best->stamp) best = std::move(t.pose);
   return best;
 }
 

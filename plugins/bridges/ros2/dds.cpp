@@ -201,11 +201,14 @@ bool WriterBase::wait_for_readers(std::uint32_t count, std::chrono::milliseconds
 }
 
 ReaderBase::ReaderBase(const Participant& participant, const std::string& ros_topic,
-                       const dds_topic_descriptor_t& type, QosProfile profile)
+                       const dds_topic_descriptor_t& type, QosProfile profile,
+                       ReaderHistory history)
     : dds_topic_(ros_topic_to_dds(ros_topic)),
       topic_(create_topic(participant, dds_topic_, type)) {
   Qos qos;
   apply_profile(qos.qos, profile);
+  if (history == ReaderHistory::keep_all)
+    dds_qset_history(qos.qos, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
   const dds_entity_t r = dds_create_reader(participant.get(), topic_.get(), qos.qos, nullptr);
   if (r < 0) fail(std::string("cannot create a reader (QoS ") + qos_profile_name(profile) + ")",
                   dds_topic_, r);

@@ -52,6 +52,13 @@ const char* qos_profile_name(QosProfile profile);
 inline constexpr std::chrono::milliseconds kWaitSlice{50};
 inline constexpr std::chrono::seconds kKeepAllMaxBlocking{10};
 
+// How many samples a reader keeps until they are taken. `profile`: the profile's depth (keep
+// last 5 for sensor_data: a slow taker gets the newest). `keep_all`: every sample until taken,
+// for a reader whose taker wants everything that arrived since it last looked (the source's
+// batched and paired topics: a 200 Hz IMU between two 30 Hz ticks, a busy /tf). History is not
+// part of QoS matching: either reader matches the same writers.
+enum class ReaderHistory { profile, keep_all };
+
 // Asked between wait slices; true ends the wait early (Ctrl-C, the executor stopping).
 using StopRequested = std::function<bool()>;
 
@@ -113,7 +120,8 @@ class WriterBase {
 class ReaderBase {
  public:
   ReaderBase(const Participant& participant, const std::string& ros_topic,
-             const dds_topic_descriptor_t& type, QosProfile qos);
+             const dds_topic_descriptor_t& type, QosProfile qos,
+             ReaderHistory history = ReaderHistory::profile);
   bool wait_for_writers(std::uint32_t count, std::chrono::milliseconds timeout,
                         const StopRequested& stop = {}) const;
   std::uint32_t matched_writers() const;

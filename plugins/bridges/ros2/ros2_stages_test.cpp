@@ -24,6 +24,7 @@
 #include "plexus/types/cloud.hpp"
 #include "plexus/types/obstacles.hpp"
 #include "plexus/types/pose.hpp"
+#include "ros2_stages_testing.hpp"
 
 namespace plexus::ros2 {
 namespace {
@@ -377,18 +378,7 @@ TEST(Ros2Stages, ReceivedStampsArePublishedBackExactly) {
 // The contract's check throws the ParamError; validation reports it at the parameter's place
 // as a PipelineError "parameter '<name>' = <value>: ...", before any DDS entity exists.
 TEST(Ros2Stages, BadTopicOrQosIsAParamErrorAtConfigure) {
-  auto param_of = [](const std::string& type, const std::string& yaml) -> std::string {
-    try {
-      StageHarness h(type, yaml);
-    } catch (const plexus::PipelineError& e) {
-      const std::string text = e.what();
-      const auto at = text.find("parameter '");
-      if (at == std::string::npos) return text;
-      const auto begin = at + 11;
-      return text.substr(begin, text.find('\'', begin) - begin);
-    }
-    return "<no error>";
-  };
+  const auto& param_of = param_error_of;
   EXPECT_EQ(param_of("ros2_cloud_out", "{topic: relative/name, cyclonedds_config: loopback}"),
             "topic");
   EXPECT_EQ(param_of("ros2_cloud_out", "{topic: /a//b}"), "topic");
