@@ -8,6 +8,7 @@
 // must equal the one of a one-process run of the same chain fed from the files
 // (lola_recording.yaml). The child inherits PLEXUS_PLUGIN_PATH from ctest.
 
+#include <csignal>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -324,6 +325,56 @@ TEST(Ros2Lola, IndependentPublisherToMarkerArrayMatchesTheJsonl) {
       << "the DDS run's obstacles differ from the one-process run's";
   std::cout << "ros2_lola: " << arrays.size() << " MarkerArrays, " << markers_checked
             << " markers checked against the JSONL\n";
+}
+
+// Ctrl-C while the source waits for its first cloud (timeout 600 s): the stop request reaches
+// the sliced DDS wait, the stream ends, the sinks finish and the CLI exits 130 — well before the
+// 20 s this test waits (it kills the child and fails past that).
+TEST(Ros2Lola, CtrlCEndsTheSourcesWaitForACloud) {
+  const plexus::testing::ScratchDir scratch;
+  const std::uint32_t domain = plexus::ros2::unique_test_domain();
+  const std::string points_topic = plexus::ros2::unique_test_topic("points_stop");
+  const std::string d = std::to_string(domain);
+
+  const dds_entity_t dom = dds_create_domain(domain, plexus::ros2::loopback_config().c_str());
+  ASSERT_GT(dom, 0) << dds_strretcode(dom);
+  struct Cleanup {
+    dds_entity_t dom;
+    ~Cleanup() { dds_delete(dom); }
+  } cleanup{dom};
+  const dds_entity_t participant = dds_create_participant(domain, nullptr, nullptr);
+  ASSERT_GT(participant, 0) << dds_strretcode(participant);
+  const std::string dds_topic = "rt" + points_topic;
+  const dds_entity_t topic = dds_create_topic(participant, &sensor_msgs_msg_dds__PointCloud2__desc,
+                                              dds_topic.c_str(), nullptr, nullptr);
+  ASSERT_GT(topic, 0) << dds_strretcode(topic);
+  const dds_entity_t writer = dds_create_writer(participant, topic, nullptr, nullptr);
+  ASSERT_GT(writer, 0) << dds_strretcode(writer);
+
+  plexus::test::Process started = plexus::test::start_process(
+      {PLEXUS_EXE, "run", (kSource / "pipelines" / "ros2_lola.yaml").string(), "--out",
+       (scratch.path() / "out").string(), "--quiet",
+       "--set", "source.topic=" + points_topic, "--set", "source.timeout=600",
+       "--set", "source.domain=" + d, "--set", "markers.domain=" + d, "--set", "tf.domain=" + d,
+       "--set", "source.cyclonedds_config=loopback", "--set", "markers.cyclonedds_config=loopback",
+       "--set", "tf.cyclonedds_config=loopback"});
+  const pid_t pid = started.pid;
+  plexus::test::ChildProcess child(std::move(started));
+  // The source's reader exists once it matches this writer: the run is waiting for a cloud.
+  ASSERT_TRUE(wait_until(
+      [&] {
+        dds_publication_matched_status_t st{};
+        return dds_get_publication_matched_status(writer, &st) == DDS_RETCODE_OK &&
+               st.current_count >= 1;
+      },
+      std::chrono::seconds(30)))
+      << "plexus run's subscription did not match within 30 s";
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ::kill(pid, SIGINT);
+  bool killed = false;
+  const auto result = child.wait_for(std::chrono::seconds(20), killed);
+  ASSERT_FALSE(killed) << "Ctrl-C did not end the run within 20 s (the source's wait ignored it)";
+  EXPECT_EQ(result.exit_code, 130) << result.err;
 }
 
 }  // namespace
