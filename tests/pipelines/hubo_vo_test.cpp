@@ -1,11 +1,11 @@
 // tests/pipelines/hubo_vo_test.cpp — pipelines/hubo_vo.yaml end to end (seed 002, IV): the real
 // CLI runs plexus's visual_odometry and OpenCV's RgbdOdometry on the 40 real frames of
 // tum_fr1_rpy, each scored by trajectory_error against the motion-capture truth. The issue asks
-// for ours to be lower than RgbdOdometry's relative pose error; measured per frame, ours is lower
-// on the rotation RMSE (0.438° against 0.472°) and the median translation (2.47 mm against
-// 4.14 mm) but not on the translation RMSE (5.78 mm against 5.25 mm). The defaults were chosen
-// on frames 0-19 (the README has the held-out halves). The bounds are just above the measured
-// figures.
+// for ours to be lower than RgbdOdometry's relative pose error; with the dense refinement of the
+// feature fit (dense_levels 3, chosen on frames 0-19, the README has the held-out halves) ours is
+// lower on the translation RMSE (4.33 mm against 5.25 mm), the rotation RMSE (0.425° against
+// 0.472°) and the median translation (2.58 mm against 4.14 mm). The bounds are just above the
+// measured figures.
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -55,12 +55,13 @@ TEST(HuboVo, BothOdometriesAreScoredByTheirRelativePoseErrorOnTumFr1Rpy) {
   const double anchor_r = anchor["rpe_rotation_rmse_deg"];
   std::cout << "RPE per frame, RMSE: visual_odometry " << ours_t * 1000 << " mm, " << ours_r
             << " deg; RgbdOdometry " << anchor_t * 1000 << " mm, " << anchor_r << " deg\n";
-  EXPECT_LE(ours_t, 0.0061);   // measured 0.00578 m
-  EXPECT_LE(ours_r, 0.45);     // measured 0.438°
+  EXPECT_LE(ours_t, 0.0046);   // measured 0.00433 m
+  EXPECT_LE(ours_r, 0.44);     // measured 0.425°
+  EXPECT_LT(ours_t, anchor_t);
   EXPECT_LT(ours_r, anchor_r);
   EXPECT_LE(anchor_t, 0.0056);  // measured 0.00525 m
   EXPECT_LE(anchor_r, 0.49);   // measured 0.472°
-  EXPECT_LE(ours["rpe_translation_median_m"].get<double>(), 0.0027);    // measured 0.00247 m
+  EXPECT_LE(ours["rpe_translation_median_m"].get<double>(), 0.0027);    // measured 0.00258 m
   EXPECT_LE(anchor["rpe_translation_median_m"].get<double>(), 0.0044);  // measured 0.00414 m
 }
 

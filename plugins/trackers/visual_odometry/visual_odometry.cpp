@@ -274,6 +274,7 @@ void VisualOdometry::refill(const cv::Mat& gray, VoFrame& f) {
 
 void VisualOdometry::make_keyframe(const cv::Mat& depth, const PinholeIntrinsics& k) {
   key_pose_ = pose_;
+  std::swap(key_dense_, dense_);  // the two frames' buffers serve in turn
   key_covariance_ = covariance_;
   for (Track& t : tracks_) t.has_key = back_project(depth, k, t.px, t.key_point);
   ++keyframes_;
@@ -295,6 +296,7 @@ VoFrame VisualOdometry::process(const cv::Mat& gray, const cv::Mat& depth,
   const cv::Size win(2 * half_window + 1, 2 * half_window + 1);
   std::vector<cv::Mat> pyramid;
   cv::buildOpticalFlowPyramid(gray, pyramid, win, params_.pyramid_levels);
+  if (params_.dense.levels > 0) dense_.assign(gray, depth, k, params_.dense);
   if (previous_.empty()) {
     refill(gray, f);
     make_keyframe(depth, k);
@@ -370,6 +372,12 @@ VoFrame VisualOdometry::process(const cv::Mat& gray, const cv::Mat& depth,
         relative_covariance = refined.covariance;
         inliers = refined.inliers;
       }
+    }
+    if (params_.dense.levels > 0 && !key_dense_.empty()) {
+      const DenseResult aligned = align_dense(key_dense_, dense_, key_from_current,
+                                              relative_covariance, params_.dense);
+      if (aligned.ok) key_from_current = aligned.key_from_current;
+      f.dense = aligned.ok;
     }
     pose_ = key_pose_ * key_from_current;
     const Eigen::Matrix<double, 6, 6> A = adjoint(key_pose_);

@@ -16,6 +16,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core/mat.hpp>
 
+#include "dense_alignment.hpp"
 #include "plexus/types/images.hpp"
 
 namespace plexus::trackers {
@@ -96,6 +97,9 @@ struct VisualOdometryParams {
   double chi2 = 11.3;              // refined inlier bound on the Mahalanobis distance² (3 dof, 99 %)
   DepthNoiseModel noise;
   RigidRansacParams rigid;
+  // The feature fit refined by the direct alignment of the frame to the keyframe
+  // (dense_alignment.hpp); dense.levels 0: none.
+  DenseAlignmentParams dense;
   Eigen::Isometry3d initial = Eigen::Isometry3d::Identity();  // odom_from_camera at start
 };
 
@@ -110,6 +114,7 @@ struct VoFrame {
   bool failed = false;      // the rigid fit failed: the pose is the last one
   bool new_keyframe = false;
   int detected = 0;         // features added this frame
+  bool dense = false;       // the dense alignment refined the feature fit
 };
 
 class VisualOdometry {
@@ -135,6 +140,7 @@ class VisualOdometry {
   VisualOdometryParams params_;
   std::vector<Track> tracks_;
   std::vector<cv::Mat> previous_;  // the previous frame's LK pyramid
+  DenseFrame key_dense_, dense_;   // the keyframe's and this frame's, with dense alignment
   Eigen::Isometry3d pose_;           // odom_from_camera
   Eigen::Matrix<double, 6, 6> covariance_ = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Isometry3d key_pose_;       // odom_from_keyframe

@@ -66,6 +66,13 @@ VoConfig read_vo_params(const plexus::Params& p) {
   v.chi2 = p.real("inlier_chi2");
   v.noise.depth_noise = p.real("depth_noise");
   v.noise.pixel_noise = p.real("pixel_noise");
+  v.dense.levels = int(p.integer("dense_levels"));
+  v.dense.iterations = int(p.integer("dense_iterations"));
+  v.dense.max_points = int(p.integer("dense_points"));
+  v.dense.depth_weight = p.real("dense_depth_weight");
+  v.dense.prior_weight = p.real("dense_prior_weight");
+  v.dense.min_depth = v.min_depth;
+  v.dense.max_depth = v.max_depth;
   if (v.refill_below > v.max_features)
     throw plexus::ParamError("refill_below", "must not exceed max_features");
   if (v.keyframe_min_tracks > v.max_features)
@@ -110,7 +117,10 @@ class VisualOdometryStage final : public plexus::Stage {
              "`refill_below`; the features' 3-D points (depth back-projected with the "
              "intrinsics) are fitted rigidly to their keyframe's by RANSAC on 3 points "
              "(Kabsch), refit on the inliers, then refined by Gauss-Newton with each pair weighted "
-             "by its depth noise (sigma_z = depth_noise · z² along the ray); a new keyframe when fewer than "
+             "by its depth noise (sigma_z = depth_noise · z² along the ray), then (dense_levels > 0) "
+             "by a direct photometric and depth alignment of the frame to the keyframe on an "
+             "image pyramid (Kerl et al. 2013, Student-t weights, the feature fit as a prior); "
+             "a new keyframe when fewer than "
              "`keyframe_min_tracks` viable tracks remain. A frame whose fit fails keeps the last "
              "pose and counts a failure; a new keyframe follows unless the fit lacked depth "
              "(then the next frame with depth recovers the motion from the same keyframe). The covariance is the keyframe's "
@@ -170,6 +180,21 @@ class VisualOdometryStage final : public plexus::Stage {
                    .doc("depth noise along the ray, sigma_z = depth_noise · z² (Kinect-like)"))
         .param(ParamSpec::real("pixel_noise", d.noise.pixel_noise).unit("px").range(1e-3, 100)
                    .doc("noise across the ray, z · pixel_noise / f"))
+        .param(ParamSpec::integer("dense_levels", d.dense.levels).range(0, 6)
+                   .doc("the dense refinement after the feature fit: direct photometric and "
+                        "depth alignment of the frame to the keyframe (Kerl et al. 2013) over "
+                        "this many pyramid levels, coarse to fine (0: none)"))
+        .param(ParamSpec::integer("dense_iterations", d.dense.iterations).range(1, 100)
+                   .doc("dense refinement: Gauss-Newton iterations per level at most"))
+        .param(ParamSpec::integer("dense_points", d.dense.max_points).range(100, 1000000)
+                   .doc("dense refinement: keyframe pixels with depth used per level at most "
+                        "(a regular subsample)"))
+        .param(ParamSpec::real("dense_depth_weight", d.dense.depth_weight).range(0, 1e6)
+                   .doc("dense refinement: the depth residuals' weight against the photometric "
+                        "ones, each normalised by its Student-t scale (0: photometric only)"))
+        .param(ParamSpec::real("dense_prior_weight", d.dense.prior_weight).range(0, 1e6)
+                   .doc("dense refinement: the feature fit as a prior, its information "
+                        "(inverse covariance) times this (0: the dense residuals alone)"))
         .param(ParamSpec::numbers("initial_pose", {0, 0, 0, 0, 0, 0, 1}).size(7)
                    .doc("odom from camera at the first frame (odom from body with `mount`): "
                         "tx ty tz (m) qx qy qz qw, TUM's order"))
@@ -216,6 +241,7 @@ class VisualOdometryStage final : public plexus::Stage {
     if (f.inliers > 0) r.record("rms", f.rms);
     r.count("keyframes", f.new_keyframe ? 1 : 0);
     r.count("failures", f.failed ? 1 : 0);
+    if (config_.vo.dense.levels > 0) r.count("dense_refined", f.dense ? 1 : 0);
     run_ = f.failed ? run_ + 1 : 0;
     if (run_ == report_after_) r.count("failure_runs");
     if (run_ > longest_run_) {

@@ -16,6 +16,7 @@
 
 #include "no_movement.hpp"
 #include "plexus/camera_mount.hpp"
+#include "plexus/rgbd.hpp"
 #include "../common/textured_room.hpp"
 #include "plexus/testing/gtest.hpp"
 #include "plexus/types/images.hpp"
@@ -128,6 +129,43 @@ TEST(VisualOdometry, FollowsAKnownMotionThroughATexturedRoom) {
   EXPECT_LT(r.max_translation_error, 0.01);
   EXPECT_LT(r.max_rotation_error, 0.3 * M_PI / 180);
   EXPECT_EQ(r.failures, 0);
+}
+
+// The dense refinement alone (seed 002, IV's estimate refined as Kerl et al. 2013): two rendered
+// views 2 cm and 1° apart; from a start 1.5 cm and 0.8° off it lands within 1 mm and 0.05° of
+// the true motion, and a start beyond max_translation_change from its result is refused.
+TEST(DenseAlignment, RecoversAKnownMotionFromAPerturbedStart) {
+  TexturedRoom room;
+  const Eigen::Isometry3d key_pose = walk(3);
+  Eigen::Isometry3d current_pose = key_pose;
+  current_pose.translate(Eigen::Vector3d(0.01, -0.005, 0.015));
+  current_pose.rotate(Eigen::AngleAxisd(M_PI / 180, Eigen::Vector3d(0.3, 1, 0.2).normalized()));
+  const auto frame = [&](const Eigen::Isometry3d& pose, const DenseAlignmentParams& p) {
+    ColorImage color;
+    DepthImage depth;
+    room.render(pose, kVga, 640, 480, color, depth);
+    cv::Mat gray;
+    cv::cvtColor(color.image, gray, cv::COLOR_BGR2GRAY);
+    return DenseFrame(gray, plexus::depth_in_metres(depth), kVga, p);
+  };
+  const DenseAlignmentParams params;
+  ASSERT_GT(params.levels, 0);
+  const DenseFrame key = frame(key_pose, params), now = frame(current_pose, params);
+  const Eigen::Isometry3d truth = key_pose.inverse() * current_pose;
+  Eigen::Isometry3d start = truth;
+  start.translate(Eigen::Vector3d(0.01, 0.008, -0.008));
+  start.rotate(Eigen::AngleAxisd(0.8 * M_PI / 180, Eigen::Vector3d(1, -0.5, 0.4).normalized()));
+  const Eigen::Matrix<double, 6, 6> loose = Eigen::Matrix<double, 6, 6>::Identity();  // weak prior
+  const DenseResult r = align_dense(key, now, start, loose, params);
+  ASSERT_TRUE(r.ok);
+  const Eigen::Isometry3d e = truth.inverse() * r.key_from_current;
+  std::cout << "dense: error " << e.translation().norm() * 1000 << " mm, "
+            << angle_of(e.linear()) * 180 / M_PI << " deg, " << r.points << " residuals\n";
+  EXPECT_LT(e.translation().norm(), 0.001);
+  EXPECT_LT(angle_of(e.linear()), 0.05 * M_PI / 180);
+  DenseAlignmentParams tight = params;
+  tight.max_translation_change = 0.005;  // the result is ~1.5 cm from this start
+  EXPECT_FALSE(align_dense(key, now, start, loose, tight).ok);
 }
 
 TEST(VisualOdometry, StartsNewKeyframesWhenTracksThinOut) {
