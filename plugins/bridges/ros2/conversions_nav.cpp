@@ -440,9 +440,9 @@ Owned<tf2_msgs_msg_dds__TFMessage_> to_tf_message(const std::vector<Pose>& poses
   return out;
 }
 
-std::vector<StampedPose> transforms_between(const tf2_msgs_msg_dds__TFMessage_& msg,
-                                            const std::string& parent, const std::string& child) {
-  std::vector<StampedPose> found;
+std::vector<Pose> transforms_between(const tf2_msgs_msg_dds__TFMessage_& msg,
+                                     const std::string& parent, const std::string& child) {
+  std::vector<Pose> found;
   if (msg.transforms._length > 0 && msg.transforms._buffer == nullptr)
     fail("tf2_msgs/TFMessage", "transforms", "no buffer");
   for (std::uint32_t i = 0; i < msg.transforms._length; ++i) {
@@ -459,7 +459,7 @@ std::vector<StampedPose> transforms_between(const tf2_msgs_msg_dds__TFMessage_& 
       pose.frame_id = parent;
       pose.sensor_frame_id = child;
     }
-    found.push_back({t.header.stamp, std::move(pose)});
+    found.push_back(std::move(pose));
   }
   return found;
 }
@@ -467,8 +467,8 @@ std::vector<StampedPose> transforms_between(const tf2_msgs_msg_dds__TFMessage_& 
 std::optional<Pose> find_transform(const tf2_msgs_msg_dds__TFMessage_& msg,
                                    const std::string& parent, const std::string& child) {
   std::optional<Pose> best;
-  for (StampedPose& t : transforms_between(msg, parent, child))
-    if (!best || t.pose.stamp > best->stamp) best = std::move(t.pose);
+  for (Pose& pose : transforms_between(msg, parent, child))
+    if (!best || pose.stamp > best->stamp) best = std::move(pose);
   return best;
 }
 

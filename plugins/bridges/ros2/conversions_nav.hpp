@@ -117,15 +117,10 @@ Owned<tf2_msgs_msg_dds__TFMessage_> to_tf_message(const std::vector<Pose>& poses
 std::optional<Pose> find_transform(const tf2_msgs_msg_dds__TFMessage_& msg,
                                    const std::string& parent, const std::string& child);
 // Every transform of one /tf message that gives `child` in `parent` (parent -> child, or the
-// inverse of child -> parent), in message order, each with its header stamp as received: the
-// source stage pairs a tf pose with its trigger by the exact Time, which the Pose's double
-// stamp does not hold (message.hpp). find_transform is the latest of these.
-struct StampedPose {
-  RosTime stamp;
-  Pose pose;
-};
-std::vector<StampedPose> transforms_between(const tf2_msgs_msg_dds__TFMessage_& msg,
-                                            const std::string& parent, const std::string& child);
+// inverse of child -> parent), in message order, each stamped with its header's exact Time (the
+// source stage pairs a tf pose with its trigger by it). find_transform is the latest of these.
+std::vector<Pose> transforms_between(const tf2_msgs_msg_dds__TFMessage_& msg,
+                                     const std::string& parent, const std::string& child);
 
 // ---- PoseWithCovarianceStamped <-> Pose --------------------------------------------------------
 // The 6x6 covariance is row-major over (x, y, z, rotation about X, Y, Z) in ROS and over

@@ -346,31 +346,26 @@ class Ros2Out final : public Stage {
 // the pose from pose_topic or /tf) must carry the trigger's exact header stamp; batched topics
 // (IMU, odometry, joint states) deliver what arrived since the last tick.
 
-bool same_time(const RosTime& a, const RosTime& b) {
-  return a.sec == b.sec && a.nanosec == b.nanosec;
-}
-bool earlier(const RosTime& a, const RosTime& b) {
-  return a.sec < b.sec || (a.sec == b.sec && a.nanosec < b.nanosec);
-}
 // "12.000000250": sec and the nanoseconds as nine digits, as the stamp is written in messages.
-std::string stamp_text(const RosTime& t) {
+std::string stamp_text(Stamp t) {
   char text[32];
-  std::snprintf(text, sizeof text, "%d.%09u", static_cast<int>(t.sec),
-                static_cast<unsigned>(t.nanosec));
+  std::snprintf(text, sizeof text, "%lld.%09lld",
+                static_cast<long long>(t.nanoseconds() / Stamp::kPerSecond),
+                static_cast<long long>(t.nanoseconds() % Stamp::kPerSecond));
   return text;
 }
 
 using Clock = std::chrono::steady_clock;
 constexpr std::size_t kMaxPending = 64;  // paired values waiting for their trigger, per topic
 
-// A topic paired with the trigger by exact header stamp (sec and nanosec). Messages are taken as
+// A topic paired with the trigger by exact header stamp (plexus::Stamp: nanoseconds). Messages are taken as
 // they come and their values kept by stamp, at most kMaxPending (the oldest dropped first); when
 // the trigger stamped t asks, values older than t are discarded (their trigger is gone or was
 // dropped) and the one stamped t is handed over, waiting for it until the trigger's deadline.
 template <class Value>
 class PairedTopic {
  public:
-  using Arrived = std::vector<std::pair<RosTime, Value>>;
+  using Arrived = std::vector<std::pair<Stamp, Value>>;
 
   // `convert` turns a message (a Loan<Msg>) into its values with their stamps — none or
   // several for a /tf message — and throws RefusedMessage for a bad one, which is counted
@@ -387,11 +382,10 @@ class PairedTopic {
           return convert(std::move(*loan));
         }) {}
 
-  std::optional<Value> take(StageContext& ctx, const RosTime& stamp, Clock::time_point deadline) {
+  std::optional<Value> take(StageContext& ctx, Stamp stamp, Clock::time_point deadline) {
     for (;;) {
-      while (!pending_.empty() && earlier(key_time(pending_.begin()->first), stamp))
-        pending_.erase(pending_.begin());
-      if (!pending_.empty() && same_time(key_time(pending_.begin()->first), stamp)) {
+      while (!pending_.empty() && pending_.begin()->first < stamp) pending_.erase(pending_.begin());
+      if (!pending_.empty() && pending_.begin()->first == stamp) {
         std::optional<Value> value(std::move(pending_.begin()->second));
         pending_.erase(pending_.begin());
         return value;
@@ -409,8 +403,8 @@ class PairedTopic {
       }
       if (!arrived) return std::nullopt;
       for (auto& [time, value] : *arrived) {
-        pending_.erase(key_of(time));  // a repeated stamp: the newer message wins
-        pending_.emplace(key_of(time), std::move(value));
+        pending_.erase(time);  // a repeated stamp: the newer message wins
+        pending_.emplace(time, std::move(value));
         if (pending_.size() > kMaxPending) pending_.erase(pending_.begin());
       }
     }
@@ -419,20 +413,11 @@ class PairedTopic {
   const std::string& dds_topic() const { return dds_topic_; }
 
  private:
-  using Key = std::pair<std::int64_t, std::uint32_t>;  // (sec, nanosec): ordered as the Time
-  static Key key_of(const RosTime& t) { return {t.sec, t.nanosec}; }
-  static RosTime key_time(const Key& k) {
-    RosTime t{};
-    t.sec = static_cast<std::int32_t>(k.first);
-    t.nanosec = k.second;
-    return t;
-  }
-
   std::string dds_topic_;
   std::string what_;
   // Owns the reader.
   std::function<std::optional<Arrived>(std::chrono::milliseconds, const StopRequested&)> next_;
-  std::map<Key, Value> pending_;  // after next_: loans are returned before their reader dies
+  std::map<Stamp, Value> pending_;  // after next_: loans are returned before their reader dies
 };
 
 // A paired topic whose message is kept as Cyclone lent it (converted when its trigger comes:
@@ -440,9 +425,9 @@ class PairedTopic {
 template <class Msg>
 std::unique_ptr<PairedTopic<Loan<Msg>>> paired_loans(std::unique_ptr<Reader<Msg>> reader,
                                                      const std::string& what) {
-  return std::make_unique<PairedTopic<Loan<Msg>>>(std::move(reader), what, [](Loan<Msg>&& loan) {
+  return std::make_unique<PairedTopic<Loan<Msg>>>(std::move(reader), what, [what](Loan<Msg>&& loan) {
     typename PairedTopic<Loan<Msg>>::Arrived arrived;
-    const RosTime stamp = loan->header.stamp;
+    const Stamp stamp = stamp_from_ros(loan->header.stamp, what + " header.stamp");
     arrived.emplace_back(stamp, std::move(loan));
     return arrived;
   });
@@ -463,17 +448,18 @@ class BatchedTopic {
   BatchedTopic(std::unique_ptr<Reader<Msg>> reader, std::string port, Value (*convert)(const Msg&))
       : port_(std::move(port)),
         next_([reader = std::shared_ptr<Reader<Msg>>(std::move(reader)),
-               convert]() -> std::optional<std::pair<RosTime, Value>> {
+               convert]() -> std::optional<std::pair<Stamp, Value>> {
           auto loan = reader->take(std::chrono::milliseconds(0));
           if (!loan) return std::nullopt;
-          return std::make_pair((*loan)->header.stamp, convert(**loan));
+          Value value = convert(**loan);
+          return std::make_pair(stamp_from_ros((*loan)->header.stamp), std::move(value));
         }) {}
 
   // `previous`: the previous tick's trigger stamp, none on the first tick.
-  std::vector<Value> take_until(StageContext& ctx, const RosTime& stamp,
-                                const std::optional<RosTime>& previous) {
+  std::vector<Value> take_until(StageContext& ctx, Stamp stamp,
+                                const std::optional<Stamp>& previous) {
     for (;;) {
-      std::optional<std::pair<RosTime, Value>> sample;
+      std::optional<std::pair<Stamp, Value>> sample;
       try {
         sample = next_();
       } catch (const RefusedMessage& e) {
@@ -485,11 +471,11 @@ class BatchedTopic {
       pending_.push_back(std::move(*sample));
     }
     std::stable_sort(pending_.begin(), pending_.end(),
-                     [](const auto& a, const auto& b) { return earlier(a.first, b.first); });
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
     std::vector<Value> batch;
     std::size_t n = 0;
-    while (n < pending_.size() && !earlier(stamp, pending_[n].first)) {
-      if (previous && !earlier(*previous, pending_[n].first)) ctx.results().count(port_ + "_late");
+    while (n < pending_.size() && pending_[n].first <= stamp) {
+      if (previous && pending_[n].first <= *previous) ctx.results().count(port_ + "_late");
       batch.push_back(std::move(pending_[n].second));
       ++n;
     }
@@ -507,8 +493,8 @@ class BatchedTopic {
 
  private:
   std::string port_;
-  std::function<std::optional<std::pair<RosTime, Value>>()> next_;  // owns the reader
-  std::vector<std::pair<RosTime, Value>> pending_;                  // stamped after the last tick
+  std::function<std::optional<std::pair<Stamp, Value>>()> next_;  // owns the reader
+  std::vector<std::pair<Stamp, Value>> pending_;                  // stamped after the last tick
 };
 
 // A reader of a paired or batched topic: every sample kept until taken (ReaderHistory).
@@ -728,24 +714,23 @@ class Ros2TopicIn final : public Stage {
           keep_all_reader<geometry_msgs_msg_dds__PoseStamped_>(part, *params_.pose_topic,
                                                                params_.pose_qos),
           "poses", [this](Loan<geometry_msgs_msg_dds__PoseStamped_>&& loan) {
+            Pose pose = mapped_pose(pose_from_ros(*loan, sensor_frame_id_));
             PairedTopic<Pose>::Arrived arrived;
-            arrived.emplace_back(loan->header.stamp,
-                                 mapped_pose(pose_from_ros(*loan, sensor_frame_id_)));
+            arrived.emplace_back(pose.stamp, std::move(pose));
             return arrived;
           });
     } else if (params_.tf_parent) {
       poses_ = std::make_unique<PairedTopic<Pose>>(
           keep_all_reader<tf2_msgs_msg_dds__TFMessage_>(part, params_.tf_topic, params_.pose_qos),
           "poses", [this](Loan<tf2_msgs_msg_dds__TFMessage_>&& loan) {
-            std::vector<StampedPose> found;
+            std::vector<Pose> found;
             try {
               found = transforms_between(*loan, *params_.tf_parent, *params_.tf_child);
             } catch (const Error& e) {  // a NaN or zero quaternion from outside: a bad message
               throw RefusedMessage(e.what());
             }
             PairedTopic<Pose>::Arrived arrived;
-            for (StampedPose& t : found)
-              arrived.emplace_back(t.stamp, mapped_pose(std::move(t.pose)));
+            for (Pose& pose : found) arrived.emplace_back(pose.stamp, mapped_pose(std::move(pose)));
             return arrived;
           });
     }
@@ -765,20 +750,19 @@ class Ros2TopicIn final : public Stage {
                                          " within timeout");
       return ctx.end_of_stream();
     }
-    const Stamp stamp = stamp_from_ros(frame->stamp);
-    ctx.set_stamp(stamp);
+    ctx.set_stamp(frame->stamp);
     if (frame->cloud) ctx.output("cloud", std::move(*frame->cloud));
     if (frame->depth) ctx.output("depth", std::move(*frame->depth));
     if (frame->color) ctx.output("color", std::move(*frame->color));
     if (frame->pose) ctx.output("pose", std::move(*frame->pose));
-    deliver_batches(ctx, frame->stamp, stamp);
+    deliver_batches(ctx, frame->stamp);
     previous_ = frame->stamp;
   }
 
  private:
   // The trigger converted, with what was paired with it.
   struct Frame {
-    RosTime stamp{};
+    Stamp stamp;
     Clock::time_point deadline;  // for everything paired with it: arrival + pair_timeout
     std::optional<Cloud> cloud;
     std::optional<DepthImage> depth;
@@ -795,7 +779,7 @@ class Ros2TopicIn final : public Stage {
     ctx.results().set("dropped_reason", reason);  // the latest one
   }
 
-  std::string unpaired(const std::string& what, const std::string& dds_topic, const RosTime& t) {
+  std::string unpaired(const std::string& what, const std::string& dds_topic, Stamp t) {
     return "no " + what + " on " + dds_topic + " stamped " + stamp_text(t) + " within pair_timeout";
   }
 
@@ -829,7 +813,6 @@ class Ros2TopicIn final : public Stage {
                                    const sensor_msgs_msg_dds__PointCloud2_& msg) {
     ctx.results().count("received");
     Frame frame;
-    frame.stamp = msg.header.stamp;
     frame.deadline = Clock::now() + pair_timeout_;
     try {
       frame.cloud = cloud_from_ros(msg).cloud;
@@ -837,6 +820,7 @@ class Ros2TopicIn final : public Stage {
       drop(ctx, e.what());
       return std::nullopt;
     }
+    frame.stamp = frame.cloud->stamp;
     frame.cloud->frame_id = mapped(params_.common.frame_map, frame.cloud->frame_id);
     return frame;
   }
@@ -847,7 +831,12 @@ class Ros2TopicIn final : public Stage {
   std::optional<Frame> depth_frame(StageContext& ctx, const sensor_msgs_msg_dds__Image_& msg) {
     ctx.results().count("received");
     Frame frame;
-    frame.stamp = msg.header.stamp;
+    try {
+      frame.stamp = stamp_from_ros(msg.header.stamp, "sensor_msgs/Image header.stamp");
+    } catch (const RefusedMessage& e) {
+      drop(ctx, e.what());
+      return std::nullopt;
+    }
     frame.deadline = Clock::now() + pair_timeout_;
     auto info = camera_infos_->take(ctx, frame.stamp, frame.deadline);
     if (!info) {
@@ -886,9 +875,9 @@ class Ros2TopicIn final : public Stage {
     return false;
   }
 
-  void deliver_batches(StageContext& ctx, const RosTime& stamp, double seconds) {
-    const double from = previous_ ? stamp_from_ros(*previous_).seconds()
-                                  : -std::numeric_limits<double>::infinity();
+  void deliver_batches(StageContext& ctx, Stamp stamp) {
+    const double from = previous_ ? previous_->seconds() : -std::numeric_limits<double>::infinity();
+    const double seconds = stamp.seconds();
     const auto& map = params_.common.frame_map;
     if (imu_) {
       ImuSamples imu = batch_imu(imu_->take_until(ctx, stamp, previous_), from, seconds, map,
@@ -934,7 +923,7 @@ class Ros2TopicIn final : public Stage {
   std::unique_ptr<BatchedTopic<ImuSamples>> imu_;
   std::unique_ptr<BatchedTopic<Odometry>> odometry_;
   std::unique_ptr<BatchedTopic<JointState>> joints_;
-  std::optional<RosTime> previous_;                // the previous tick's trigger stamp
+  std::optional<Stamp> previous_;                // the previous tick's trigger stamp
   std::string imu_frame_ = ImuSamples{}.frame_id;  // the latest sample's, for empty batches
   Odometry odometry_frames_;                       // frame_id, child_frame_id likewise
 };

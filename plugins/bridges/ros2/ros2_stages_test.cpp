@@ -258,12 +258,12 @@ TEST(Ros2Stages, SourcePairsCloudsWithPosesByStampThenTimesOut) {
 }
 
 // Ctrl-C while the source waits: the stop request ends the stream (the wait is sliced), with
-// the reason in its summary, instead of the 600 s timeout. Without it this test would hit
-// ctest's time-out.
+// the reason in its summary. A source that ignored it would end 30 s later by its timeout, and
+// its summary would say so.
 TEST(Ros2Stages, StopRequestEndsTheSourcesWait) {
   const std::uint32_t domain = unique_test_domain();
   StageHarness in("ros2_topic_in", "{" + common(domain, unique_test_topic("stop"), "reliable") +
-                                       ", timeout: 600}");
+                                       ", timeout: 30}");
   in.request_stop();
   in.run();
   EXPECT_TRUE(in.ended());
@@ -273,11 +273,11 @@ TEST(Ros2Stages, StopRequestEndsTheSourcesWait) {
 }
 
 // Ctrl-C while a sink waits for its subscriber: nothing is published and it is no error (the
-// run is ending), where the same wait timing out is one.
+// run is ending), where the same wait timing out (after 30 s) is one.
 TEST(Ros2Stages, StopRequestEndsTheSinksWaitForSubscribers) {
   const std::uint32_t domain = unique_test_domain();
   StageHarness out("ros2_pose_out", "{" + common(domain, unique_test_topic("stop_out"), "reliable") +
-                                        ", wait_for_subscribers: 1, subscriber_timeout: 600}");
+                                        ", wait_for_subscribers: 1, subscriber_timeout: 30}");
   out.set_input("pose", make_pose(1.0, 0.0, "world"));
   out.request_stop();
   EXPECT_NO_THROW(out.run());

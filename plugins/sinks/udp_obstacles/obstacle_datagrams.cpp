@@ -141,9 +141,6 @@ void ObstacleDatagrams::encode(std::int64_t frame, const plexus::Obstacles& obst
   bytes_.clear();
   starts_.clear();
   try {
-    if (!std::isfinite(obstacles.stamp))
-      throw plexus::Error("frame " + std::to_string(frame) + ": the obstacles' stamp is " +
-                          number_text(obstacles.stamp) + "; nothing of this frame was sent");
     if (obstacles.objects.size() > std::numeric_limits<std::uint32_t>::max())
       throw plexus::Error("frame " + std::to_string(frame) + ": too many objects (" +
                           std::to_string(obstacles.objects.size()) + ")");

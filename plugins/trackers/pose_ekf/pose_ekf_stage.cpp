@@ -58,7 +58,7 @@ double yaw_of(const Eigen::Isometry3d& pose) {
 }
 
 bool finite(const plexus::OdometrySample& s) {
-  return std::isfinite(s.stamp) && s.pose.matrix().allFinite() &&
+  return s.pose.matrix().allFinite() &&
          s.pose_covariance.allFinite() && s.linear.allFinite() && s.angular.allFinite() &&
          s.twist_covariance.allFinite();
 }
@@ -222,7 +222,7 @@ class PoseEkfStage final : public plexus::Stage {
   void add_imu(const plexus::ImuSamples& imu, double& latest) {
     latest = std::max(latest, imu.to);
     for (const plexus::ImuSample& s : imu.samples) {
-      if (!std::isfinite(s.stamp) || !s.angular_velocity.allFinite())
+      if (!s.angular_velocity.allFinite())
         fail(at("imu sample holds a NaN or infinity", s.stamp));
       require_forward("imu", s.stamp, last_imu_);
       latest = std::max(latest, s.stamp.seconds());
