@@ -168,15 +168,6 @@ Eigen::Matrix<float, 6, 1> jacobian(const Eigen::Vector3f& X, const Eigen::Vecto
   return J;
 }
 
-Eigen::Isometry3d exp_left(const Eigen::Matrix<double, 6, 1>& delta) {
-  Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
-  step.translation() = delta.head<3>();
-  const double angle = delta.tail<3>().norm();
-  if (angle > 0)
-    step.linear() = Eigen::AngleAxisd(angle, delta.tail<3>() / angle).toRotationMatrix();
-  return step;
-}
-
 }  // namespace
 
 DenseFrame::DenseFrame(const cv::Mat& gray, const cv::Mat& depth, const PinholeIntrinsics& k,

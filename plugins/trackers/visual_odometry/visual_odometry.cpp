@@ -196,12 +196,7 @@ RefinedFit refine_by_depth_noise(const std::vector<Eigen::Vector3d>& from,
     if (ldlt.info() != Eigen::Success) return fit;
     const Eigen::Matrix<double, 6, 1> delta = -ldlt.solve(g);
     if (!delta.allFinite()) return fit;
-    Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
-    step.translation() = delta.head<3>();
-    if (delta.tail<3>().norm() > 0)
-      step.linear() = Eigen::AngleAxisd(delta.tail<3>().norm(), delta.tail<3>().normalized())
-                          .toRotationMatrix();
-    T = step * T;
+    T = exp_left(delta) * T;
     if (delta.norm() < 1e-10) break;
   }
   double sum_sq = 0;
@@ -225,6 +220,15 @@ RefinedFit refine_by_depth_noise(const std::vector<Eigen::Vector3d>& from,
   fit.to_from_from = T;
   fit.ok = fit.covariance.allFinite() && T.matrix().allFinite();
   return fit;
+}
+
+Eigen::Isometry3d exp_left(const Eigen::Matrix<double, 6, 1>& delta) {
+  Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
+  step.translation() = delta.head<3>();
+  const double angle = delta.tail<3>().norm();
+  if (angle > 0)
+    step.linear() = Eigen::AngleAxisd(angle, delta.tail<3>() / angle).toRotationMatrix();
+  return step;
 }
 
 Eigen::Matrix<double, 6, 6> adjoint(const Eigen::Isometry3d& T) {

@@ -151,5 +151,8 @@ class VisualOdometry {
 
 // The SE(3) adjoint for (translation, rotation) perturbations: Ad(T) = [R, [t]×R; 0, R].
 Eigen::Matrix<double, 6, 6> adjoint(const Eigen::Isometry3d& T);
+// The Gauss-Newton step of a left perturbation delta = (translation, rotation vector): the
+// motion that premultiplies the estimate (translation as is, rotation by its angle-axis).
+Eigen::Isometry3d exp_left(const Eigen::Matrix<double, 6, 1>& delta);
 
 }  // namespace plexus::trackers
