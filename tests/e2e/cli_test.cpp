@@ -35,10 +35,7 @@ bool ci_requires_data() {
   return ci != nullptr && std::string(ci) == "true";
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using plexus::test::file_contents;
 
 ProcessResult plexus(std::vector<std::string> args, const std::vector<std::string>& env = {}) {
   args.insert(args.begin(), kExe);
@@ -134,7 +131,7 @@ TEST_F(CliTest, RunPrintsTheTableAndWritesStatsAndTheResolvedPipeline) {
   EXPECT_NE(r.out.find("sink_total.lines = 12"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("output: " + out.string()), std::string::npos) << r.out;
 
-  const auto j = nlohmann::json::parse(slurp(stats));
+  const auto j = nlohmann::json::parse(file_contents(stats));
   EXPECT_EQ(j["frames"], 12);
   for (const char* k : {"median", "p95", "max"}) {
     EXPECT_TRUE(j["frame_ms"][k].is_number()) << k;
@@ -148,23 +145,23 @@ TEST_F(CliTest, RunPrintsTheTableAndWritesStatsAndTheResolvedPipeline) {
   EXPECT_EQ(j["stages"]["sink_total"]["results"]["value"]["n"], 12);
   EXPECT_EQ(j["stages"]["sink_total"]["results"]["finished"], "yes");
 
-  const std::string resolved = slurp(out / "pipeline.resolved.yaml");
+  const std::string resolved = file_contents(out / "pipeline.resolved.yaml");
   EXPECT_NE(resolved.find("      count: 12\n"), std::string::npos) << resolved;
   EXPECT_NE(resolved.find("path: \"" + (out / "total.txt").string() + "\""), std::string::npos);
-  const auto versions = nlohmann::json::parse(slurp(out / "versions.json"));
+  const auto versions = nlohmann::json::parse(file_contents(out / "versions.json"));
   EXPECT_FALSE(versions["plexus"]["version"].get<std::string>().empty());
   EXPECT_EQ(versions["plugins"][0]["name"], "test_stages");
   EXPECT_EQ(versions["plugins"][0]["version"], versions["plexus"]["version"]);
   EXPECT_EQ(versions["stages"]["a"]["plugin"], "test_stages");
   // The resolved pipeline runs again as it is, writing the same sink output (its paths are
   // absolute: into `out` again).
-  const std::string total = slurp(out / "total.txt");
+  const std::string total = file_contents(out / "total.txt");
   ASSERT_FALSE(total.empty());
   fs::remove(out / "total.txt");
   auto again = plexus_t({"run", (out / "pipeline.resolved.yaml").string(), "--out",
                          (dir_ / "again").string(), "--quiet"});
   EXPECT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_EQ(slurp(out / "total.txt"), total);
+  EXPECT_EQ(file_contents(out / "total.txt"), total);
   EXPECT_TRUE(again.out.empty());
 }
 
@@ -175,9 +172,9 @@ TEST_F(CliTest, SinkOutputIsByteIdenticalAtOneTwoAndEightThreads) {
     auto r = plexus_t({"run", kFourBranches.string(), "--threads", threads, "--out", out.string(),
                        "--quiet"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    outputs.push_back(slurp(out / "a.txt") + "|" + slurp(out / "d.txt") + "|" +
-                      slurp(out / "total.txt"));
-    EXPECT_NE(slurp(out / "pipeline.resolved.yaml").find(std::string("threads: ") + threads),
+    outputs.push_back(file_contents(out / "a.txt") + "|" + file_contents(out / "d.txt") + "|" +
+                      file_contents(out / "total.txt"));
+    EXPECT_NE(file_contents(out / "pipeline.resolved.yaml").find(std::string("threads: ") + threads),
               std::string::npos);
   }
   EXPECT_GT(outputs[0].size(), 100u);
@@ -205,12 +202,12 @@ TEST_F(CliTest, CtrlCStopsAfterTheCurrentFrameAndStillWritesEverything) {
   EXPECT_EQ(r.signal, 0);
   EXPECT_EQ(r.exit_code, 130) << "128 + SIGINT, so scripts can tell\n" << r.err;
   EXPECT_NE(r.err.find("stopped by Ctrl-C after"), std::string::npos) << r.err;
-  const auto j = nlohmann::json::parse(slurp(stats));
+  const auto j = nlohmann::json::parse(file_contents(stats));
   const int frames = j["frames"];
   EXPECT_GT(frames, 0);
   EXPECT_LT(frames, 100000);
   EXPECT_EQ(j["interrupted"], true);
-  const std::string lines = slurp(out / "values.txt");
+  const std::string lines = file_contents(out / "values.txt");
   EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), frames);  // every frame, whole
   EXPECT_EQ(j["stages"]["sink"]["results"]["finished"], "yes");
 }
@@ -329,9 +326,9 @@ TEST_F(CliTest, GraphDrawsAFeedbackEdgeDashedAndRunFollowsIt) {
   auto run = plexus_t({"run", loop.string(), "--out", out.string(), "--quiet"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   // sim_k = ctrl_{k-1} + 1, ctrl_k = ctrl_{k-1} + sim_k: 1, 2, 4, 8.
-  EXPECT_EQ(slurp(out / "sim.txt"),
+  EXPECT_EQ(file_contents(out / "sim.txt"),
             "frame 0: 1\nframe 1: 2\nframe 2: 4\nframe 3: 8\n");
-  EXPECT_NE(slurp(out / "pipeline.resolved.yaml")
+  EXPECT_NE(file_contents(out / "pipeline.resolved.yaml")
                 .find("command: ctrl.value@previous"),
             std::string::npos);
 }
@@ -345,7 +342,7 @@ TEST_F(CliTest, CompareScoresAndTimesEachBranch) {
   EXPECT_NE(r.out.find("branch   segmenter         mean F1  pooled F1  precision  recall  over  "
                        "under  median ms  p95 ms"),
             std::string::npos) << r.out;
-  const auto j = nlohmann::json::parse(slurp(out / "report.json"));
+  const auto j = nlohmann::json::parse(file_contents(out / "report.json"));
   EXPECT_EQ(j["frames"], 6);
   ASSERT_EQ(j["branches"].size(), 2u);
   const auto& wide = j["branches"][0];
@@ -363,12 +360,12 @@ TEST_F(CliTest, CompareScoresAndTimesEachBranch) {
   EXPECT_GT(narrow["over"].get<double>(), 0);
   EXPECT_GT(wide["median_ms"].get<double>(), 0);
   EXPECT_GE(wide["p95_ms"].get<double>(), wide["median_ms"].get<double>());
-  const std::string csv = slurp(out / "report.csv");
+  const std::string csv = file_contents(out / "report.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "branch,segmenter,mean F1,pooled F1,precision,recall,over,under,median ms,p95 ms");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);
-  EXPECT_NE(slurp(out / "report.md").find("| tol_3cm | ransac_euclidean |"), std::string::npos);
-  EXPECT_EQ(slurp(out / "chart.png").substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_NE(file_contents(out / "report.md").find("| tol_3cm | ransac_euclidean |"), std::string::npos);
+  EXPECT_EQ(file_contents(out / "chart.png").substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
 
   auto no_out = plexus({"compare", kFourBranches.string()});
   EXPECT_EQ(no_out.exit_code, 2);
@@ -399,12 +396,12 @@ TEST_F(CliTest, CtrlCDuringCompareReportsTheFramesDone) {
   auto r = wait_process(p);
   EXPECT_EQ(r.signal, 0);
   EXPECT_EQ(r.exit_code, 130) << r.err;
-  const auto j = nlohmann::json::parse(slurp(out / "report.json"));
+  const auto j = nlohmann::json::parse(file_contents(out / "report.json"));
   EXPECT_EQ(j["interrupted"], true);
   EXPECT_GT(j["frames"].get<int>(), 0);
   EXPECT_LT(j["frames"].get<int>(), 100000);
   EXPECT_EQ(j["branches"].size(), 2u);
-  EXPECT_NE(slurp(out / "report.md").find("stopped by Ctrl-C"), std::string::npos);
+  EXPECT_NE(file_contents(out / "report.md").find("stopped by Ctrl-C"), std::string::npos);
 }
 
 // The same four segmenters on 20 frames of the synthetic walk, objects 0.8–3.5 m ahead: all
@@ -415,7 +412,7 @@ TEST_F(CliTest, AbSegmentersOnTheSyntheticWalkFindTheObjectsFarAway) {
   auto r = plexus({"compare", (kSource / "pipelines" / "ab_segmenters_synthetic.yaml").string(),
                    "--out", out.string(), "--frames", "20", "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(slurp(out / "report.json"));
+  const auto j = nlohmann::json::parse(file_contents(out / "report.json"));
   EXPECT_EQ(j["frames"], 20);
   const std::map<std::string, double> floors = {
       {"ransac", 0.98}, {"global_plane", 0.98}, {"depth_map", 0.98}, {"normal_region", 0.90}};
@@ -445,7 +442,7 @@ TEST_F(CliTest, KinectOniPipelinePlaysTheRecordingOnceAndDrawsIt) {
   };
   EXPECT_EQ(count(out / "pictures", ".png"), 12);
   EXPECT_EQ(count(out / "clouds", ".pcd"), 12);
-  EXPECT_EQ(slurp(out / "pictures" / "frame_000011.png").substr(1, 3), "PNG");
+  EXPECT_EQ(file_contents(out / "pictures" / "frame_000011.png").substr(1, 3), "PNG");
 }
 
 // The repository's pipelines validate with the real plugins.
@@ -497,7 +494,7 @@ TEST_F(CliTest, StageReferenceIsUpToDate) {
   auto r = plexus({"describe", "--all", "--markdown"}, {"PLEXUS_PLUGIN_PATH"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("## `voxel_grid` (filter)"), std::string::npos);
-  EXPECT_EQ(r.out, slurp(kSource / "docs" / "stages.md"))
+  EXPECT_EQ(r.out, file_contents(kSource / "docs" / "stages.md"))
       << "docs/stages.md is stale: regenerate it with\n"
          "  build/bin/plexus describe --all --markdown > docs/stages.md";
 }

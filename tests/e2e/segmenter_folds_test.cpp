@@ -84,10 +84,7 @@ const std::vector<std::string> kPlexusBranches = {"ransac", "global_plane", "dep
                                                   "normal_region"};
 const std::vector<std::string> kPclAnchors = {"lccp", "multiplane"};
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using plexus::test::file_contents;
 
 class SegmenterFolds : public ::testing::TestWithParam<HeldOutFold> {
  protected:
@@ -109,7 +106,7 @@ TEST_P(SegmenterFolds, KeepTheirHeldOutScores) {
   for (const auto& s : fold.sets) args.insert(args.end(), {"--set", s});
   const auto r = run_process(args);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(slurp(out / "report.json"));
+  const auto j = nlohmann::json::parse(file_contents(out / "report.json"));
   EXPECT_EQ(j["frames"], 6);
 
   std::map<std::string, double> f1;

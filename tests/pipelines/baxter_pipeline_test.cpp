@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -90,10 +89,7 @@ TEST(BaxterPipeline, TheCliRunWritesACollisionRecordPerFrame) {
       << wrong.err;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using plexus::test::file_contents;
 
 std::vector<std::optional<double>> left_distances(const fs::path& jsonl) {
   std::vector<std::optional<double>> out;
@@ -147,7 +143,7 @@ TEST(BaxterPipeline, ARecordedSessionPlaysThroughTheSamePipeline) {
     ASSERT_TRUE(report.failure.empty()) << report.failure;
   }
   const std::string readme =
-      slurp(fs::path(PLEXUS_TEST_SOURCE_DIR) / "plugins" / "sources" / "joint_states" / "README.md");
+      file_contents(fs::path(PLEXUS_TEST_SOURCE_DIR) / "plugins" / "sources" / "joint_states" / "README.md");
   const std::string marker = "<!-- baxter-recorded:begin -->\n```yaml\n";
   const auto begin = readme.find(marker);
   const auto end = readme.find("```\n<!-- baxter-recorded:end -->");

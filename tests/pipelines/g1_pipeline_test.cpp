@@ -4,9 +4,7 @@
 // same bytes at 1, 2 and 8 threads. Seed 2 is held out: the pipeline's map parameters were
 // tuned on seed 1 (bench/g1_seeds.py runs 20).
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -21,12 +19,7 @@ namespace fs = std::filesystem;
 
 const fs::path kG1 = fs::path(PLEXUS_TEST_SOURCE_DIR) / "pipelines" / "g1.yaml";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using plexus::test::file_contents;
 
 TEST(G1Pipeline, ReachesEveryWaypointWithoutContactAndTheEkfBeatsEachSensorAlone) {
   plexus::testing::ScratchDir out;
@@ -35,7 +28,7 @@ TEST(G1Pipeline, ReachesEveryWaypointWithoutContactAndTheEkfBeatsEachSensorAlone
                                             (out / "run").string(), "--quiet", "--stats",
                                             stats.string(), "--set", "sim.seed=2"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(slurp(stats));
+  const auto j = nlohmann::json::parse(file_contents(stats));
   const auto& sim = j["stages"]["sim"]["results"];
   const auto& score = j["stages"]["score"]["results"];
   const auto& goals = j["stages"]["goals"]["results"];
@@ -55,7 +48,7 @@ TEST(G1Pipeline, ReachesEveryWaypointWithoutContactAndTheEkfBeatsEachSensorAlone
   // Its records: a command per DWA tick, and the map saved in map_server's format.
   EXPECT_TRUE(fs::exists(out / "run" / "map.yaml"));
   EXPECT_TRUE(fs::exists(out / "run" / "map.pgm"));
-  EXPECT_FALSE(slurp(out / "run" / "cmd_vel.jsonl").empty());
+  EXPECT_FALSE(file_contents(out / "run" / "cmd_vel.jsonl").empty());
 }
 
 TEST(G1Pipeline, TheClosedLoopIsTheSameBytesAtOneTwoAndEightThreads) {
@@ -66,8 +59,8 @@ TEST(G1Pipeline, TheClosedLoopIsTheSameBytesAtOneTwoAndEightThreads) {
         {PLEXUS_EXE, "run", kG1.string(), "--out", out.path().string(), "--quiet", "--threads",
          std::to_string(threads), "--set", "sim.duration=12"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    outputs[threads] = slurp(out / "estimate.txt") + slurp(out / "cmd_vel.jsonl") +
-                       slurp(out / "map.pgm");
+    outputs[threads] = file_contents(out / "estimate.txt") + file_contents(out / "cmd_vel.jsonl") +
+                       file_contents(out / "map.pgm");
   }
   ASSERT_GT(outputs[1].size(), 1000u);
   EXPECT_EQ(outputs[1], outputs[2]);

@@ -6,9 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -33,12 +31,7 @@ namespace fs = std::filesystem;
 const fs::path kHubo = fs::path(PLEXUS_TEST_SOURCE_DIR) / "pipelines" / "hubo.yaml";
 constexpr double kPi = 3.14159265358979323846;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using plexus::test::file_contents;
 
 const PluginRegistry& registry() {
   static const PluginRegistry r = PluginRegistry::load(plugin_search_path({}));
@@ -67,7 +60,7 @@ TEST(HuboPipeline, TheCliRunWalksToTheDoorwayAndDocksInTheTargetZone) {
                                     (out / "run").string(), "--quiet", "--stats",
                                     stats.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(slurp(stats));
+  const auto j = nlohmann::json::parse(file_contents(stats));
   const auto& mission = j["stages"]["mission"]["results"];
   const auto& hubo = j["stages"]["hubo"]["results"];
   std::cerr << "mission " << mission.dump() << "\nhubo " << hubo.dump() << "\n";

@@ -7,9 +7,7 @@
 // 0.472°) and the median translation (2.58 mm against 4.14 mm). The bounds are just above the
 // measured figures.
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -24,12 +22,7 @@ namespace fs = std::filesystem;
 
 const fs::path kHuboVo = fs::path(PLEXUS_TEST_SOURCE_DIR) / "pipelines" / "hubo_vo.yaml";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using plexus::test::file_contents;
 
 TEST(HuboVo, BothOdometriesAreScoredByTheirRelativePoseErrorOnTumFr1Rpy) {
   PLEXUS_REQUIRE_SHARED_DATA(data, "tum_fr1_rpy");
@@ -39,7 +32,7 @@ TEST(HuboVo, BothOdometriesAreScoredByTheirRelativePoseErrorOnTumFr1Rpy) {
                                             (out / "run").string(), "--quiet", "--stats",
                                             stats.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(slurp(stats));
+  const auto j = nlohmann::json::parse(file_contents(stats));
   const auto& ours = j["stages"]["vo_score"]["results"];
   const auto& anchor = j["stages"]["anchor_score"]["results"];
   // 40 frames, 39 steps; the poses carry the colour stamps, and the last colour image is
